@@ -1,0 +1,6 @@
+"""Symbolic model of the robot, motors, references and controllers (CasADi).
+
+Builds Functions only: no files are written and nothing is built at import.
+"""
+
+__all__ = ["names", "parameters", "config", "functions"]

@@ -1,0 +1,163 @@
+"""Kinematic controller (7), PI sliding surface (14), SMC (28) and ASMC (30)-(31).
+
+The control law is written once, in :func:`control_law`, and used by every
+consumer: the continuous-time closed loop, the sampled firmware step, the
+stability checks and the generated C.  What the paper omits and a real robot
+needs is part of the same law, each switched by a parameter so that zero
+gives the paper's law exactly:
+
+* ``voltage_limit``: motor voltages clipped to +-V_max (0: no clipping);
+* ``anti_windup``: while any voltage is clipped, the integral of e_c and
+  Gamma_hat are frozen (conditional integration), so neither winds up on an
+  output it cannot change;
+* ``gamma_max_i``: Gamma_hat_i is held at or below the bound (law (30) alone
+  only ever increases it, so a persistent disturbance grows it without end);
+* ``integral_limit_i``: |integral of e_c| held at or below the bound.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+
+from . import motor, names, robot, tracking
+from .symbols import unpack
+
+__all__ = ["kinematic_velocity", "kinematic_velocity_rate", "saturation", "control_law",
+           "CONTROLLERS"]
+
+CONTROLLERS = ("smc", "asmc")
+
+
+def saturation(surface, epsilon):
+    """sat(s_i, eps) of eq. (29): sgn(s_i) outside the boundary layer, s_i/eps inside."""
+    return ca.fmin(ca.fmax(surface / epsilon, -1), 1)
+
+
+def kinematic_velocity(error, reference_velocity, k1, k2, k3) -> ca.SX:
+    """v_c = [v_r cos(theta_e) + k1 x_e, w_r + k2 v_r y_e + k3 v_r sin(theta_e)], eq. (7)."""
+    v_r, w_r = reference_velocity[0], reference_velocity[1]
+    return ca.vertcat(v_r * ca.cos(error[2]) + k1 * error[0],
+                      w_r + k2 * v_r * error[1] + k3 * v_r * ca.sin(error[2]))
+
+
+def kinematic_velocity_rate(error, velocity, reference_velocity, reference_acceleration,
+                            k1, k2, k3) -> ca.SX:
+    """Total time derivative of (7) along the robot's and the reference's motion.
+
+    Differentiated by CasADi: d v_c / d(q_e, v_r, w_r) times (q_e', v_r', w_r').
+    q_e' is the closed form of (6), which a test proves equal to the chain
+    rule through (5); using it avoids differentiating the rotation of (5) and
+    so the redundant trigonometry that would bring into the generated C.
+    """
+    error_symbol = ca.SX.sym("q_e", 3)
+    reference_symbol = ca.SX.sym("p_r", 2)
+    commanded = kinematic_velocity(error_symbol, reference_symbol, k1, k2, k3)
+    arguments = ca.vertcat(error_symbol, reference_symbol)
+    direction = ca.vertcat(
+        tracking.error_dynamics_closed_form(error_symbol, velocity, reference_symbol),
+        reference_acceleration)
+    rate = ca.jtimes(commanded, arguments, direction)
+    return ca.substitute([rate], [error_symbol, reference_symbol],
+                         [error, reference_velocity])[0]
+
+
+def _hold_below(rate, value, bound):
+    """Zero a positive rate once value reached a positive bound (0 = no bound)."""
+    at_bound = ca.logic_and(bound > 0, ca.logic_and(value >= bound, rate > 0))
+    return ca.if_else(at_bound, 0, rate)
+
+
+def _hold_inside(rate, value, bound):
+    """Zero a rate that pushes |value| past a positive bound (0 = no bound)."""
+    outward = ca.logic_or(ca.logic_and(value >= bound, rate > 0),
+                          ca.logic_and(value <= -bound, rate < 0))
+    return ca.if_else(ca.logic_and(bound > 0, outward), 0, rate)
+
+
+def control_law(kind: str, pose, velocity, reference, state, parameters) -> dict[str, ca.SX]:
+    """One evaluation of the SMC or ASMC law.
+
+    Parameters
+    ----------
+    kind : {"smc", "asmc"}
+    pose : SX (3,)  measured q = [x, y, theta] [m, m, rad]
+    velocity : SX (2,)  measured p = [v, w] [m/s, rad/s]
+    reference : SX (7,)  sample in the order of :data:`model.names.REFERENCE`
+    state : SX (4,)  z in the order of :data:`model.names.CONTROLLER_STATE`
+    parameters : SX (n,)  in the order of :data:`model.names.CONTROLLER_PARAMETERS`
+
+    Returns
+    -------
+    dict with ``torque`` (2) [N m] applied after saturation, ``voltage`` (2) [V],
+    ``state_rate`` (4) dz/dt after anti-windup and bounds, ``surface`` s (2),
+    ``velocity_error`` e_c (2), ``tracking_error`` q_e (3, theta_e wrapped),
+    ``saturated`` (1: any voltage clipped).
+    """
+    if kind not in CONTROLLERS:
+        raise ValueError(f"kind = {kind!r}: must be one of {CONTROLLERS}")
+    p = unpack(parameters, names.CONTROLLER_PARAMETERS)
+    motor_constants = (p["armature_resistance"], p["torque_constant"],
+                       p["back_emf_constant"], p["gear_ratio"])
+    reference_pose, reference_velocity = reference[0:3], reference[3:5]
+    reference_acceleration = reference[5:7]
+    integral, gamma = state[0:2], state[2:4]
+
+    error = tracking.tracking_error(pose, reference_pose)
+    commanded = kinematic_velocity(error, reference_velocity, p["k1"], p["k2"], p["k3"])
+    commanded_rate = kinematic_velocity_rate(error, velocity, reference_velocity,
+                                             reference_acceleration, p["k1"], p["k2"], p["k3"])
+    velocity_error = commanded - velocity                                   # (12)
+    surface = velocity_error + p["beta"] * integral                          # (14)
+    switching = saturation(surface, p["epsilon"])                            # (29)
+    if kind == "asmc":
+        gain = gamma                                                         # (31)
+        gamma_rate = ca.vertcat(p["rho_1"], p["rho_2"]) * surface * switching  # (30)
+    else:
+        gain = ca.vertcat(p["switching_gain_1"], p["switching_gain_2"])       # (28)
+        gamma_rate = ca.SX.zeros(2)
+    nominal = robot.input_matrix(p["mass"], p["inertia"], p["wheel_separation"],
+                                 p["wheel_radius"])
+    torque = ca.mtimes(ca.inv(nominal),
+                       commanded_rate + p["beta"] * velocity_error + gain * switching)
+
+    wheel_speed = robot.wheel_speeds(velocity, p["wheel_separation"], p["wheel_radius"])
+    demanded = motor.voltage_from_torque(torque, wheel_speed, *motor_constants)   # (48)
+    voltage = motor.saturate_voltage(demanded, p["voltage_limit"])
+    limit = p["voltage_limit"]
+    saturated = ca.logic_and(limit > 0, ca.logic_or(ca.fabs(demanded[0]) > limit,
+                                                    ca.fabs(demanded[1]) > limit))
+    applied = ca.if_else(saturated,
+                         motor.torque_from_voltage(voltage, wheel_speed, *motor_constants),
+                         torque)
+
+    frozen = ca.logic_and(p["anti_windup"] > 0, saturated)
+    integral_rate = ca.if_else(frozen, ca.SX.zeros(2), velocity_error)
+    gamma_rate = ca.if_else(frozen, ca.SX.zeros(2), gamma_rate)
+    integral_limit = (p["integral_limit_1"], p["integral_limit_2"])
+    gamma_max = (p["gamma_max_1"], p["gamma_max_2"])
+    integral_rate = ca.vertcat(*[_hold_inside(integral_rate[i], integral[i], integral_limit[i])
+                                 for i in range(2)])
+    gamma_rate = ca.vertcat(*[_hold_below(gamma_rate[i], gamma[i], gamma_max[i])
+                              for i in range(2)])
+    return {
+        "torque": applied,
+        "voltage": voltage,
+        "state_rate": ca.vertcat(integral_rate, gamma_rate),
+        "surface": surface,
+        "velocity_error": velocity_error,
+        "tracking_error": ca.vertcat(error[0], error[1], tracking.wrap_angle(error[2])),
+        "saturated": ca.if_else(saturated, 1, 0),
+    }
+
+
+def sampled_update(state, state_rate, parameters) -> ca.SX:
+    """z_{k+1} = z_k + T_s dz/dt, then the bounds applied exactly (firmware form)."""
+    p = unpack(parameters, names.CONTROLLER_PARAMETERS)
+    advanced = state + p["sample_period"] * state_rate
+    parts = []
+    for i, bound in enumerate((p["integral_limit_1"], p["integral_limit_2"])):
+        clipped = ca.fmin(ca.fmax(advanced[i], -bound), bound)
+        parts.append(ca.if_else(bound > 0, clipped, advanced[i]))
+    for i, bound in enumerate((p["gamma_max_1"], p["gamma_max_2"])):
+        parts.append(ca.if_else(bound > 0, ca.fmin(advanced[2 + i], bound), advanced[2 + i]))
+    return ca.vertcat(*parts)

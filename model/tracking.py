@@ -1,0 +1,47 @@
+"""Tracking error (5) and its dynamics (6), derived by the chain rule."""
+
+from __future__ import annotations
+
+import casadi as ca
+
+from . import robot
+
+__all__ = ["tracking_error", "error_dynamics", "error_dynamics_closed_form", "wrap_angle"]
+
+
+def wrap_angle(angle):
+    """Angle wrapped to (-pi, pi]."""
+    return ca.atan2(ca.sin(angle), ca.cos(angle))
+
+
+def tracking_error(pose: ca.SX, reference_pose: ca.SX) -> ca.SX:
+    """q_e = Rot(-theta) (q_r - q), eq. (5); theta_e is not wrapped here."""
+    theta = pose[2]
+    difference = reference_pose - pose
+    cos_t, sin_t = ca.cos(theta), ca.sin(theta)
+    return ca.vertcat(cos_t * difference[0] + sin_t * difference[1],
+                      -sin_t * difference[0] + cos_t * difference[1],
+                      difference[2])
+
+
+def error_dynamics(pose, velocity, reference_pose, reference_velocity) -> ca.SX:
+    """q_e_dot by the chain rule through (5), with q_dot = S(theta) p (2) and
+    q_r_dot = S(theta_r) p_r (4).  Equal to :func:`error_dynamics_closed_form`
+    (tested); expressed in q, q_r, p, p_r."""
+    pose_symbol = ca.SX.sym("q", 3)
+    reference_symbol = ca.SX.sym("q_r", 3)
+    error = tracking_error(pose_symbol, reference_symbol)
+    rate = ca.jtimes(error, pose_symbol, robot.kinematics(pose_symbol[2], velocity)) \
+        + ca.jtimes(error, reference_symbol,
+                    robot.kinematics(reference_symbol[2], reference_velocity))
+    return ca.substitute([rate], [pose_symbol, reference_symbol], [pose, reference_pose])[0]
+
+
+def error_dynamics_closed_form(error, velocity, reference_velocity) -> ca.SX:
+    """Spec section 3: x_e' = w y_e - v + v_r cos(theta_e), y_e' = -w x_e + v_r sin(theta_e),
+    theta_e' = w_r - w."""
+    v, w = velocity[0], velocity[1]
+    v_r, w_r = reference_velocity[0], reference_velocity[1]
+    return ca.vertcat(w * error[1] - v + v_r * ca.cos(error[2]),
+                      -w * error[0] + v_r * ca.sin(error[2]),
+                      w_r - w)

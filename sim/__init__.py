@@ -1,0 +1,3 @@
+"""Closed-loop simulation: Python (CasADi rollouts) and the thin C simulator."""
+
+__all__ = ["simulate", "metrics", "output"]

@@ -1,0 +1,41 @@
+"""Atomic writers: a file is either its old content or complete new content."""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["atomic_write_text", "write_csv", "write_json"]
+
+
+def atomic_write_text(path: str | Path, text: str) -> None:
+    """Write ``text`` to a temporary file beside ``path``, then rename over it."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8", newline="") as stream:
+            stream.write(text)
+            stream.flush()
+            os.fsync(stream.fileno())
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+
+
+def write_csv(path: str | Path, columns: list[str], data: np.ndarray) -> None:
+    """CSV with a header row; ``data`` has one row per sample, one column per name."""
+    buffer = io.StringIO()
+    np.savetxt(buffer, np.asarray(data, dtype=float), fmt="%.17g", delimiter=",",
+               header=",".join(columns), comments="")
+    atomic_write_text(path, buffer.getvalue())
+
+
+def write_json(path: str | Path, value) -> None:
+    atomic_write_text(path, json.dumps(value, indent=2, sort_keys=True) + "\n")
