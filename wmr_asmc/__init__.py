@@ -1,0 +1,3 @@
+"""Command-line front end of wmr-asmc (``wmr-asmc VERB ...``)."""
+
+__all__ = ["cli"]
