@@ -1,0 +1,44 @@
+/* Deterministic instruction counting on QEMU with -icount shift=S.
+ *
+ * QEMU has no DWT->CYCCNT (cycles_test probes and prints it), so the clock
+ * is SysTick: with icount, every retired instruction advances virtual time
+ * by 2^S ns, and SysTick counts virtual time at MCU_CPU_HZ (40 ns per
+ * count). One count is thus 40 / 2^S instructions: a single reading at
+ * S = 0 is quantised to 40 instructions, and averaging over `reps` calls
+ * brings that below one instruction. These are retired instructions, not
+ * Cortex-M4 cycles (no wait states, no pipeline refills, no FPU latency). */
+#ifndef MCU_CYCLES_H
+#define MCU_CYCLES_H
+
+#include <stdint.h>
+
+#include "cm4.h"
+
+#ifndef MCU_ICOUNT_SHIFT
+#define MCU_ICOUNT_SHIFT 0 /* must match -icount shift= in the Makefile */
+#endif
+#define CYCLES_NS_PER_COUNT (1000000000u / MCU_CPU_HZ)
+
+typedef void (*cycles_fn_t)(void *arg);
+
+/* Mean retired instructions per fn(arg) over reps calls, in units of 1/1000
+ * instruction. The harness cost (loop, indirect call, and the return of an
+ * empty function) is measured the same way and subtracted. Takes SysTick
+ * over (free-running, no interrupt): call it with the HAL stopped. Returns
+ * UINT32_MAX if the measurement would wrap the 24-bit counter. */
+uint32_t cycles_measure_milli(cycles_fn_t fn, void *arg, uint32_t reps);
+
+/* In-situ reading while the HAL runs SysTick at the control rate: counts
+ * since the current period began (the counter runs down from SYST_RVR). */
+static inline uint32_t cycles_count_in_period(void)
+{
+    return SYST_RVR - SYST_CVR;
+}
+
+/* SysTick counts -> instructions (quantised, see above). */
+static inline uint32_t cycles_counts_to_insn(uint32_t counts)
+{
+    return (counts * CYCLES_NS_PER_COUNT) >> MCU_ICOUNT_SHIFT;
+}
+
+#endif
