@@ -1,0 +1,68 @@
+"""``wmr-asmc simulate``: one scenario to CSV, metrics JSON and (optionally) figures."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from model import config as configuration
+from model import names
+from model.parameters import CONTROLLERS, Config
+
+from . import metrics, output
+from .simulate import simulate
+
+__all__ = ["add_arguments", "run", "resolve_config"]
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    source = parser.add_mutually_exclusive_group(required=True)
+    source.add_argument("--config", type=Path, help="TOML scenario file (spec section 8)")
+    source.add_argument("--scenario", choices=sorted(configuration.SCENARIOS),
+                        help="a named scenario")
+    parser.add_argument("--controller", choices=CONTROLLERS,
+                        help="override scenario.controller")
+    parser.add_argument("--out", type=Path, required=True, help="output directory")
+    parser.add_argument("--plot", action="store_true", help="also write PNG figures")
+    parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+
+def resolve_config(args: argparse.Namespace) -> Config:
+    """The validated Config a ``--config``/``--scenario`` pair asks for."""
+    if args.config is not None:
+        config = configuration.load(args.config)
+        if args.controller:
+            config = config.with_values(scenario={"controller": args.controller})
+        return config
+    return configuration.scenario(args.scenario, args.controller)
+
+
+def run(args: argparse.Namespace) -> int:
+    config = resolve_config(args)
+    _warn_about_sampling(config)
+    result = simulate(config, progress=not args.quiet)
+    stem = f"{config.scenario.trajectory}_{config.scenario.controller}"
+    csv_path = args.out / f"{stem}.csv"
+    output.write_csv(csv_path, names.CSV_COLUMNS, result.data)
+    values = metrics.tracking_metrics(result.table)
+    output.write_json(args.out / f"{stem}_metrics.json",
+                      {"scenario": stem, "preset": config.preset, "metrics": values})
+    written = [csv_path, args.out / f"{stem}_metrics.json"]
+    if args.plot:
+        from . import figures
+        written += figures.write_figures({config.scenario.controller: result}, args.out, stem)
+    for path in written:
+        print(path)
+    return 0
+
+
+def _warn_about_sampling(config: Config) -> None:
+    """Warn when the controller rate is too slow for the gains (stability checks)."""
+    try:
+        from stability.sampled_data import control_rate_warning
+    except ImportError:
+        return
+    message = control_rate_warning(config)
+    if message:
+        print(f"wmr-asmc simulate: warning: {message}", file=sys.stderr)

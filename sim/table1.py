@@ -1,0 +1,92 @@
+"""``wmr-asmc table1``: the paper's Table 1 reproduced, beside the paper's numbers.
+
+Both trajectories, both controllers, the default gains (README, "Gains").
+The paper's "chatter" is mean |v_r - v|, a velocity error; the real chattering
+of the control signal (total variation of the torques per second) is printed
+beside it.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from model import config as configuration
+
+from . import metrics, output
+from .simulate import simulate
+
+__all__ = ["add_arguments", "run", "PAPER_TABLE1", "reproduce"]
+
+#: Spec section 7 (paper Table 1, MATLAB/Simulink, gains unknown).
+PAPER_TABLE1 = {
+    ("line", "smc"): {"x_e": 0.044352, "y_e": 0.017311, "theta_e": 0.120494,
+                      "mse": 0.387196, "chatter": 0.024049},
+    ("line", "asmc"): {"x_e": 0.04212, "y_e": 0.0177, "theta_e": 0.121187,
+                       "mse": 0.375637, "chatter": 0.007298},
+    ("eight", "smc"): {"x_e": 0.38378, "y_e": 0.186752, "theta_e": 0.155788,
+                       "mse": 1.550757, "chatter": 0.614466},
+    ("eight", "asmc"): {"x_e": 0.134293, "y_e": 0.030149, "theta_e": 0.054614,
+                        "mse": 0.748006, "chatter": 0.061435},
+}
+_COLUMNS = ["x_e", "y_e", "theta_e", "mse", "chatter"]
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--preset", choices=sorted(configuration.PRESETS), default="paper")
+    parser.add_argument("--out", type=Path,
+                        help="also write table1.json, the CSVs and the figures here")
+    parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+
+def reproduce(preset: str = "paper", progress: bool = False) -> dict:
+    """(trajectory, controller) -> Run for the four cases of Table 1."""
+    runs = {}
+    for trajectory in ("line", "eight"):
+        for controller in ("smc", "asmc"):
+            if progress:
+                print(f"{trajectory} / {controller}:", file=__import__("sys").stderr)
+            config = configuration.scenario(trajectory, controller, preset=preset)
+            runs[trajectory, controller] = simulate(config, progress=progress)
+    return runs
+
+
+def format_table(measured: dict) -> str:
+    """Markdown table: ours and the paper's, case by case."""
+    header = ("| case | ctrl | source | " + " | ".join(_COLUMNS)
+              + " | torque TV [N m/s] | final error |")
+    lines = [header, "|" + "---|" * (header.count("|") - 1)]
+    for (trajectory, controller), values in measured.items():
+        ours = " | ".join(f"{values[c]:.6f}" for c in _COLUMNS)
+        lines.append(f"| {trajectory} | {controller.upper()} | wmr-asmc | {ours} | "
+                     f"{values['torque_variation']:.4f} | {values['final_error']:.2e} |")
+        paper = PAPER_TABLE1[trajectory, controller]
+        lines.append(f"| {trajectory} | {controller.upper()} | paper | "
+                     + " | ".join(f"{paper[c]:.6f}" for c in _COLUMNS) + " | – | – |")
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    runs = reproduce(args.preset, progress=not args.quiet)
+    measured = {case: metrics.tracking_metrics(result.table) for case, result in runs.items()}
+    print(f"Table 1 (preset {args.preset}; theta_e wrapped; chatter = mean |v_r - v| "
+          "as the paper defines it; torque TV = real chattering)")
+    print(format_table(measured))
+    if args.out is not None:
+        from model import names
+
+        from . import figures
+        output.write_json(args.out / "table1.json", [
+            {"trajectory": t, "controller": c, "metrics": m,
+             "paper": PAPER_TABLE1[t, c]} for (t, c), m in measured.items()])
+        for (trajectory, controller), result in runs.items():
+            output.write_csv(args.out / f"{trajectory}_{controller}.csv", names.CSV_COLUMNS,
+                             result.data)
+        for trajectory in ("line", "eight"):
+            pair = {c: runs[trajectory, c] for c in ("smc", "asmc")}
+            figures.write_figures(pair, args.out, f"fig_{trajectory}")
+        payload = {c: simulate(configuration.scenario("payload", c, preset=args.preset))
+                   for c in ("smc", "asmc")}
+        figures.write_figures(payload, args.out, "fig_payload")
+        print(f"figures and data written to {args.out}")
+    return 0
