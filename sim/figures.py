@@ -20,6 +20,23 @@ _PANELS = [
 ]
 
 
+def _focus_after_transient(axis, tables, column) -> None:
+    """Scale the y axis to the run after its first 5 %: the start-up spike of
+    the paper preset's unsaturated torques would otherwise flatten the rest."""
+    tails = []
+    for table in tables:
+        keep = table["t"] >= table["t"][0] + 0.05 * (table["t"][-1] - table["t"][0])
+        tails.append(table[column][keep])
+    tail = np.concatenate(tails)
+    low, high = float(np.min(tail)), float(np.max(tail))
+    whole = np.concatenate([table[column] for table in tables])
+    if np.min(whole) < low or np.max(whole) > high:
+        pad = 0.15 * (high - low) + 1e-9
+        axis.set_ylim(low - pad, high + pad)
+        axis.text(0.02, 0.95, "start-up transient clipped", transform=axis.transAxes,
+                  fontsize=7, va="top", color="grey")
+
+
 def write_figures(runs: dict, out: Path, stem: str) -> list[Path]:
     """One PNG with every panel, the controllers of ``runs`` overlaid.
 
@@ -45,6 +62,8 @@ def write_figures(runs: dict, out: Path, stem: str) -> list[Path]:
             axis.plot(table["t"], values, color=colour, label=label.upper(), linewidth=0.8)
             axis.set_title(title)
             axis.set_xlabel("t [s]")
+    for axis, (column, _) in zip(axes[1:], _PANELS):
+        _focus_after_transient(axis, [run.table for run in runs.values()], column)
     axes[0].set_title("path")
     axes[0].set_xlabel("x [m]")
     axes[0].set_ylabel("y [m]")
