@@ -14,7 +14,7 @@ ARCH    := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
 WARN    := -Wall -Wextra -Wdouble-promotion -Werror=double-promotion
 CFLAGS  := $(ARCH) -O2 -g -std=c11 -ffunction-sections -fdata-sections \
            -fstack-usage -fcallgraph-info=su -fsingle-precision-constant \
-           $(WARN) -DMCU_TARGET -DMCU_ICOUNT_SHIFT=$(ICOUNT_SHIFT) -I.
+           $(WARN) -DMCU_TARGET -DMCU_ICOUNT_SHIFT=$(ICOUNT_SHIFT) -I. -MMD -MP
 # nano newlib for memcpy/strlen and float libm only; no crt0 (startup.c is
 # ours), no nosys/rdimon (semihosting.c is ours), and no _sbrk anywhere so a
 # stray malloc fails at link time.
@@ -24,22 +24,13 @@ LDLIBS  := -lm
 HOSTCFLAGS := -O2 -g -std=c11 -Wall -Wextra -Wdouble-promotion \
               -fsingle-precision-constant -I.
 
-# `timeout` so a wedged firmware can never hang a test or CI job.
-QEMU := timeout --kill-after=5 $(QEMU_TIMEOUT) qemu-system-arm -M mps2-an386 -cpu cortex-m4 \
-        -nographic -monitor none -serial none \
-        -icount shift=$(ICOUNT_SHIFT),sleep=off -chardev stdio,id=shc,mux=off
-# Semihosting console on stdout (QEMU's default is stderr); icount with
-# sleep=off makes virtual time a pure function of the instructions retired,
-# so every run, including instruction counts, is bit-for-bit repeatable.
-SEMI = -semihosting-config enable=on,target=native,chardev=shc,arg=$(1)$(foreach a,$(ARGS),$(comma)arg=$(a))
-
 CORE_SRC := startup.c semihosting.c hostio_semihost.c print.c stack.c \
             hal_qemu.c cycles.c
 CORE_OBJ := $(CORE_SRC:%.c=$(BUILD)/%.o)
-APPS     := pi_demo cycles_test double_demo
+APPS     := pi_demo cycles_test double_demo file_echo faults
 ELFS     := $(APPS:%=$(BUILD)/%.elf)
 # Firmware that must pass check_no_double.sh (double_demo exists to fail it).
-FLOAT_ELFS := $(BUILD)/pi_demo.elf $(BUILD)/cycles_test.elf
+FLOAT_ELFS := $(BUILD)/pi_demo.elf $(BUILD)/cycles_test.elf $(BUILD)/file_echo.elf
 
 .SECONDARY:
 .PHONY: all host run-% report check-double clean help
@@ -63,21 +54,23 @@ $(BUILD)/%.elf: $(BUILD)/demo/%.o $(CORE_OBJ) mcu.ld
 $(BUILD)/demo:
 	mkdir -p $@ $(BUILD)/host
 
-$(BUILD)/host/pi_demo: demo/pi_demo.c hal_host.c hostio_stdio.c print.c stack_host.c hal.h | $(BUILD)/demo
+$(BUILD)/host/pi_demo: demo/pi_demo.c hal_host.c hostio_stdio.c print.c hal.h | $(BUILD)/demo
 	$(HOSTCC) $(HOSTCFLAGS) -o $@ $(filter %.c,$^) -lm
 
 host: $(BUILD)/host/pi_demo
 
+# run.sh carries the QEMU flags (timeout, icount, semihosting) for the tests too.
 run-%: $(BUILD)/%.elf
-	$(QEMU) $(call SEMI,$*) -kernel $<
+	ICOUNT_SHIFT=$(ICOUNT_SHIFT) QEMU_TIMEOUT=$(QEMU_TIMEOUT) ./run.sh $< $(ARGS)
 
-comma := ,
 
 check-double: $(FLOAT_ELFS)
 	@for f in $^; do NM=$(NM) ./check_no_double.sh $$f || exit 1; done
 
 report: $(FLOAT_ELFS)
-	@BUILD=$(BUILD) QEMU_RUN="$(QEMU)" ./report.sh $(FLOAT_ELFS)
+	@BUILD=$(BUILD) ICOUNT_SHIFT=$(ICOUNT_SHIFT) ./report.sh $(FLOAT_ELFS)
 
 clean:
 	rm -rf $(BUILD)
+
+-include $(wildcard $(BUILD)/*.d $(BUILD)/*/*.d)

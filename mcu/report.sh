@@ -5,7 +5,6 @@
 # usage: report.sh build/NAME.elf...   (run from mcu/, after make)
 set -u
 BUILD=${BUILD:-build}
-QEMU_RUN=${QEMU_RUN:-"timeout --kill-after=5 60 qemu-system-arm -M mps2-an386 -cpu cortex-m4 -nographic -monitor none -serial none -icount shift=0,sleep=off -chardev stdio,id=shc,mux=off"}
 status=0
 
 section() { arm-none-eabi-size -A "$1" | awk -v s="$2" '$1 == s { print $2; f = 1 } END { if (!f) print 0 }'; }
@@ -29,7 +28,7 @@ for elf in "$@"; do
     # shellcheck disable=SC2086
     python3 ./stack_graph.py --root reset_c --isr SysTick_Handler --isr HardFault_Handler $indirect $ci
 
-    out=$($QEMU_RUN -semihosting-config "enable=on,target=native,chardev=shc,arg=$name" -kernel "$elf" 2>&1)
+    out=$(./run.sh "$elf" 2>&1)
     rc=$?
     painted=$(printf '%s\n' "$out" | sed -n 's/^stack_used_bytes=//p' | tail -1)
     echo "stack_painted_high_water_bytes=${painted:-not printed by firmware} (run exit status $rc)"

@@ -3,6 +3,7 @@
 
 #include "cm4.h"
 #include "hostio.h"
+#include "print.h"
 #include "semihosting.h"
 #include "stack.h"
 
@@ -80,7 +81,10 @@ int main(void)
         }
     }
     argv[argc] = 0;
-    return app_main(argc, argv);
+    const int status = app_main(argc, argv);
+    /* Every firmware reports its stack high-water, so `make report` can too. */
+    print_kv_u32("stack_used_bytes", stack_high_water_bytes());
+    return status;
 }
 
 static void __attribute__((noreturn, used)) reset_c(void)

@@ -10,7 +10,6 @@
 
 #include "hal.h"
 #include "print.h"
-#include "stack.h"
 #ifdef MCU_TARGET
 #include "cycles.h"
 #endif
@@ -128,8 +127,6 @@ int app_main(int argc, char *argv[])
 #else
     (void)worst_step_counts;
 #endif
-    print_kv_u32("stack_used_bytes", stack_high_water_bytes());
-    print_kv_u32("stack_size_bytes", stack_size_bytes());
 
     if (hal_fault_overrun()) {
         print_str("VERDICT FAIL overrun\n");

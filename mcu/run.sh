@@ -1,0 +1,21 @@
+#!/bin/sh
+# Run one firmware ELF in QEMU; the exit status is the firmware's verdict
+# (via SYS_EXIT_EXTENDED), or 124 if it ran past QEMU_TIMEOUT seconds.
+#   usage: run.sh ELF [ARG...]      (ARGs reach app_main's argv[1..])
+# Semihosting console goes to stdout (QEMU's default would be stderr).
+# -icount shift=S,sleep=off: each instruction advances virtual time by
+# 2^S ns and idle time is skipped, so runs and instruction counts are
+# repeatable bit for bit. ICOUNT_SHIFT must match the firmware's build.
+set -eu
+elf=${1:?usage: run.sh ELF [ARG...]}
+shift
+semi="enable=on,target=native,chardev=shc,arg=$(basename "$elf" .elf)"
+for a in "$@"; do
+    case $a in *,* | *' '*) echo "run.sh: argument may not contain ',' or ' ': $a" >&2; exit 2 ;; esac
+    semi="$semi,arg=$a"
+done
+exec timeout --kill-after=5 "${QEMU_TIMEOUT:-60}" qemu-system-arm -M mps2-an386 -cpu cortex-m4 \
+    -nographic -monitor none -serial none \
+    -icount "shift=${ICOUNT_SHIFT:-0},sleep=off" \
+    -chardev stdio,id=shc,mux=off -semihosting-config "$semi" \
+    -kernel "$elf"
