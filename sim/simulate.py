@@ -114,13 +114,16 @@ def simulate(config: Config, progress: bool = False) -> Run:
             rollouts[count] = advance.mapaccum(count)
         times = np.arange(done, done + count, dtype=float) * (per_sample * step_dt)
         states, chunk_rows = rollouts[count](joint, times.reshape(1, -1))
-        joint = np.asarray(states[:, -1]).ravel()
+        states = np.asarray(states)
+        # Column j is the state after sample j; the last row is at t_N, so the
+        # run's final state is the one before the last advance.
+        final = states[:, -2] if count > 1 else joint
+        joint = states[:, -1]
         rows.append(np.asarray(chunk_rows).T)
         done += count
         if progress:
             print(f"\r  simulated {done * period:8.2f} / {config.scenario.duration:g} s",
                   end="" if done < samples else "\n", file=sys.stderr, flush=True)
     data = np.vstack(rows)
-    final = np.asarray(states[:, -2] if count > 1 else joint).ravel()
     return Run(config=config, data=data, final_plant_state=final[:5],
                final_controller_state=final[5:])
