@@ -74,3 +74,32 @@ clean:
 	rm -rf $(BUILD)
 
 -include $(wildcard $(BUILD)/*.d $(BUILD)/*/*.d)
+
+# ---- Phase 2: generated controller --------------------------------------
+# GEN_DIR holds the generated float C (wmr_*.c/.h).
+GEN_DIR ?= ../generated/float
+BENCH_OBJ := $(BUILD)/bench/step_bench.o $(BUILD)/bench/step_handwritten.o \
+             $(BUILD)/bench/handwritten/asmc_step.o $(BUILD)/bench/step_raw_casadi.o \
+             $(BUILD)/pil/replay_reader.o $(BUILD)/gen/wmr_asmc_step.o
+
+$(BUILD)/bench/%.o $(BUILD)/pil/%.o: CFLAGS += -Ipil -Ibench -I$(GEN_DIR)
+$(BUILD)/bench/%.o: bench/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -c $< -o $@
+$(BUILD)/pil/%.o: pil/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -c $< -o $@
+# Generated code: same flags, its own warnings are the generator's business
+# but double promotion stays an error.
+$(BUILD)/gen/%.o: $(GEN_DIR)/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -I$(GEN_DIR) -c $< -o $@
+
+$(BUILD)/step_bench.elf: $(BENCH_OBJ) $(CORE_OBJ) mcu.ld
+	$(CC) $(LDFLAGS) -Wl,-Map=$(BUILD)/step_bench.map -o $@ $(filter %.o,$^) $(LDLIBS)
+
+PIL_OBJ := $(BUILD)/pil/replay_main.o $(BUILD)/pil/replay_reader.o \
+           $(BUILD)/bench/step_handwritten.o $(BUILD)/bench/handwritten/asmc_step.o \
+           $(BUILD)/bench/step_raw_casadi.o $(BUILD)/gen/wmr_asmc_step.o
+$(BUILD)/pil_replay.elf: $(PIL_OBJ) $(CORE_OBJ) mcu.ld
+	$(CC) $(LDFLAGS) -Wl,-Map=$(BUILD)/pil_replay.map -o $@ $(filter %.o,$^) $(LDLIBS)

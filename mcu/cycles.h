@@ -35,6 +35,26 @@ static inline uint32_t cycles_count_in_period(void)
     return SYST_RVR - SYST_CVR;
 }
 
+/* Free-running mode for many short single-shot readings (e.g. one per
+ * replayed sample): the phase of each reading against the 40-instruction
+ * count is then effectively random, so a mean over many readings is not
+ * biased by the quantisation. Takes SysTick over like cycles_measure_milli. */
+static inline void cycles_free_run_start(void)
+{
+    SYST_CSR = 0u;
+    SYST_RVR = SYST_MAX_RELOAD;
+    SYST_CVR = 0u;
+    SYST_CSR = SYST_CSR_CLKSOURCE | SYST_CSR_ENABLE;
+}
+
+static inline uint32_t cycles_read(void) { return SYST_CVR; }
+
+/* Counts between two cycles_read() values (down-counter, 24-bit wrap). */
+static inline uint32_t cycles_counts_between(uint32_t first, uint32_t second)
+{
+    return (first - second) & SYST_MAX_RELOAD;
+}
+
 /* SysTick counts -> instructions (quantised, see above). */
 static inline uint32_t cycles_counts_to_insn(uint32_t counts)
 {

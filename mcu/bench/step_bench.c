@@ -1,0 +1,79 @@
+/* Instructions per controller sample, generated vs hand-written, on the
+ * inputs of a recorded closed-loop run (so branch mix is the real one).
+ *   step_bench INPUT.bin [STRIDE]   measure every STRIDE-th record
+ * Each record is measured exactly: cycles_measure_milli with 40 repetitions
+ * of the same (pure) call spans whole SysTick counts. */
+#include <stdint.h>
+#include <stdlib.h>
+
+#include "cycles.h"
+#include "print.h"
+#include "replay_reader.h"
+#include "step_under_test.h"
+
+#define REPS 40u /* one SysTick count = 40 instructions at icount shift 0 */
+
+typedef struct {
+    uint64_t sum_milli;
+    uint32_t max_milli;
+    uint32_t min_milli;
+} tally_t;
+
+static void tally_add(tally_t *t, uint32_t milli)
+{
+    t->sum_milli += milli;
+    t->max_milli = milli > t->max_milli ? milli : t->max_milli;
+    t->min_milli = milli < t->min_milli ? milli : t->min_milli;
+}
+
+static void tally_print(const char *name, const tally_t *t, uint32_t n)
+{
+    print_str(name);
+    print_str("_insn_mean=");
+    print_u32((uint32_t)((t->sum_milli / n + 500u) / 1000u));
+    print_str(" max=");
+    print_u32((t->max_milli + 500u) / 1000u);
+    print_str(" min=");
+    print_u32((t->min_milli + 500u) / 1000u);
+    print_str("\n");
+}
+
+int app_main(int argc, char *argv[])
+{
+    static replay_reader_t reader;
+    if (argc < 2 || replay_open(&reader, argv[1]) != 0) {
+        print_str("usage: step_bench INPUT.bin [STRIDE]\n");
+        return 64;
+    }
+    const uint32_t stride = argc > 2 ? (uint32_t)atoi(argv[2]) : 1u;
+    tally_t gen = {0u, 0u, UINT32_MAX}, hw = {0u, 0u, UINT32_MAX};
+    uint32_t measured = 0u;
+    replay_output_t out;
+    const replay_input_t *in;
+    for (uint32_t k = 0; (in = replay_next(&reader)) != 0; ++k) {
+        if (stride == 0u || k % stride != 0u) {
+            continue;
+        }
+        step_call_t call = {in, reader.parameters, &out};
+        const uint32_t g = cycles_measure_milli(step_generated, &call, REPS);
+        const uint32_t h = cycles_measure_milli(step_handwritten, &call, REPS);
+        if (g == UINT32_MAX || h == UINT32_MAX) {
+            print_str("measurement wrapped\n");
+            return 1;
+        }
+        tally_add(&gen, g);
+        tally_add(&hw, h);
+        measured++;
+    }
+    replay_close(&reader);
+    if (measured == 0u) {
+        print_str("no records\n");
+        return 1;
+    }
+    print_kv_u32("records_measured", measured);
+    tally_print("generated", &gen, measured);
+    tally_print("handwritten", &hw, measured);
+    /* Mean ratio in per mille, the figure the <= 1.1x target is about. */
+    print_kv_u32("ratio_permille", (uint32_t)(gen.sum_milli * 1000u / hw.sum_milli));
+    return 0;
+}
