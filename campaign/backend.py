@@ -1,0 +1,202 @@
+"""One simulation of a campaign run, and the numbers runs.csv keeps of it.
+
+:func:`run_one` is the single entry the campaign calls; which simulator runs
+behind it is chosen in :data:`BACKEND` (one line).  The Python backend here is
+a CasADi ``mapaccum`` rollout of the firmware loop with sensor noise:
+
+* every controller sample k (period 1/control_rate) the controller
+  ``wmr_<kind>_step`` sees the true pose and velocities plus Gaussian noise
+  (standard deviations of the run, drawn from the run's ``noise_seed``);
+* its voltages are held over the plant's RK4 steps of dt (zero-order hold);
+* the row of sample k keeps the *true* tracking error (what the robot did),
+  the controller's s, Gamma_hat, torques, voltages, and the lumped
+  uncertainty delta = (E_true(t) - E_nominal) tau + tau_d(t) of eq. (25).
+
+Definitions used by runs.csv (README, "Campaigns"):
+
+* ``converged``: the run stayed finite and, over its last 20 % of time, the
+  true position error sqrt(x_e^2 + y_e^2) stayed <= 0.1 m and |theta_e| <= 0.1 rad
+  (:data:`CONVERGED_POSITION`, :data:`CONVERGED_HEADING`, :data:`FINAL_WINDOW`);
+* ``max_lyapunov``: max over the samples of V = V1 + V2 (33)-(35) with
+  V1 = (x_e^2 + y_e^2)/2 + (1 - cos theta_e)/k2 and
+  V2 = s's/2 + sum_i (Gamma_hat_i - Gamma*_i)^2 / (2 rho_i) for ASMC
+  (V2 = s's/2 for SMC, which has no estimate);
+  Gamma*_i = max_k |delta_i(t_k)|, the smallest constant for which the paper's
+  hypothesis |delta_i| <= Gamma*_i of (40) holds on this run (``gamma_star_i``);
+* ``max_gamma``: max over samples and both channels of Gamma_hat_i (for SMC: K).
+"""
+
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+import numpy as np
+
+from model import functions, names, reference, robot
+from model.parameters import Config
+from model.symbols import unpack
+from sim import metrics
+
+from .sampling import RunSample, apply
+
+__all__ = ["run_one", "python_series", "python_metrics", "series_metrics",
+           "METRIC_COLUMNS", "SERIES_COLUMNS", "BACKEND", "CONVERGED_POSITION",
+           "CONVERGED_HEADING", "FINAL_WINDOW"]
+
+#: Convergence thresholds on the true error over the final window.
+CONVERGED_POSITION = 0.1  # [m]
+CONVERGED_HEADING = 0.1   # [rad]
+#: Fraction of the run, at its end, over which convergence is judged.
+FINAL_WINDOW = 0.2
+
+#: Columns of one per-sample row of the Python rollout.
+SERIES_COLUMNS = ["t", "x", "y", "theta", "v", "w", "x_r", "y_r", "v_r",
+                  "x_e", "y_e", "theta_e", "s1", "s2", "gamma1", "gamma2",
+                  "integral_v", "integral_w", "tau_r", "tau_l", "volt_r", "volt_l",
+                  "delta1", "delta2", "saturated"]
+
+#: runs.csv columns a simulation contributes, in order.
+METRIC_COLUMNS = list(metrics.METRIC_NAMES) + [
+    "final_position_error", "final_heading_error", "converged", "finite",
+    "max_lyapunov", "max_gamma", "gamma_star_1", "gamma_star_2", "max_integral",
+    "saturated_fraction"]
+
+#: Samples per CasADi evaluation (bounds the size of one mapaccum).
+CHUNK = 20000
+
+_ADVANCE: dict[tuple, ca.Function] = {}
+_ROLLOUTS: dict[tuple, ca.Function] = {}
+
+
+def _trajectory_key(config: Config) -> tuple:
+    if config.scenario.trajectory == "expression":
+        return ("expression", config.reference.x, config.reference.y)
+    return (config.scenario.trajectory,)
+
+
+def _advance(config: Config) -> ca.Function:
+    """``advance(joint, t, noise, gains, world) -> (joint_next, row)`` of one sample."""
+    kind, per_sample, dt = (config.scenario.controller, config.steps_per_sample,
+                            config.sim.dt)
+    key = (kind, per_sample, dt, _trajectory_key(config))
+    if key in _ADVANCE:
+        return _ADVANCE[key]
+    trajectory = reference.build(config)
+    joint = ca.MX.sym("joint", len(names.PLANT_STATE) + len(names.CONTROLLER_STATE))
+    t, noise = ca.MX.sym("t"), ca.MX.sym("noise", len(names.PLANT_STATE))
+    gains = ca.MX.sym("gains", len(names.CONTROLLER_PARAMETERS))
+    world = ca.MX.sym("world", len(names.PLANT_PARAMETERS))
+    plant_state, state = joint[:5], joint[5:]
+    sample = trajectory(t)
+    measured = plant_state + noise
+    step = dict(zip(functions.STEP_OUTPUTS, functions.controller_step(kind)(
+        measured[0:3], measured[3:5], sample, state, gains)))
+    error = functions.tracking_error()(plant_state[0:3], sample[0:3])
+    heading_error = ca.atan2(ca.sin(error[2]), ca.cos(error[2]))
+    rate, true_torque = functions.plant_ode()(plant_state, step["voltage"], t, world)
+    nominal = _nominal_matrix(gains)
+    delta = rate[3:5] - ca.mtimes(nominal, true_torque)
+    held = functions.plant_rk4().mapaccum(per_sample)
+    offsets = ca.DM(np.arange(per_sample, dtype=float)).T * dt
+    following = held(plant_state, step["voltage"], t + offsets, dt, world)[:, -1]
+    row = ca.vertcat(t, plant_state, sample[0:2], sample[3], error[0:2], heading_error,
+                     step["surface"], state[2:4], state[0:2], step["torque"],
+                     step["voltage"], delta, step["saturated"])
+    advance = ca.Function("campaign_advance", [joint, t, noise, gains, world],
+                          [ca.vertcat(following, step["state_next"]), row])
+    _ADVANCE[key] = advance
+    return advance
+
+
+def _nominal_matrix(gains: ca.MX) -> ca.MX:
+    """The controller's E (11) from its own nominal parameters."""
+    symbol = ca.SX.sym("gains", len(names.CONTROLLER_PARAMETERS))
+    p = unpack(symbol, names.CONTROLLER_PARAMETERS)
+    matrix = robot.input_matrix(p["mass"], p["inertia"], p["wheel_separation"],
+                                p["wheel_radius"])
+    return ca.Function("nominal_input_matrix", [symbol], [matrix])(gains)
+
+
+def _noise(sample: RunSample, count: int) -> np.ndarray:
+    """(5, count) Gaussian measurement noise on [x, y, theta, v, w] of one run."""
+    rng = np.random.default_rng(sample.noise_seed)
+    scale = np.array([sample.position_noise, sample.position_noise, sample.heading_noise,
+                      sample.velocity_noise, sample.velocity_noise])
+    return rng.standard_normal((count, 5)).T * scale[:, None]
+
+
+def python_series(config: Config, sample: RunSample, controller: str) -> np.ndarray:
+    """Per-sample rows (:data:`SERIES_COLUMNS`) of one run and one controller."""
+    scenario = apply(config, sample, controller)
+    period = scenario.sample_period
+    count = int(round(scenario.scenario.duration / period)) + 1
+    advance = _advance(scenario)
+    gains = np.array(scenario.controller_vector())
+    world = np.array(scenario.plant_vector())
+    joint = np.concatenate([np.asarray(scenario.scenario.q0, float), [0.0, 0.0],
+                            scenario.initial_controller_state()])
+    noise = _noise(sample, count)
+    rows, done = [], 0
+    with np.errstate(all="ignore"):
+        while done < count:
+            size = min(CHUNK, count - done)
+            key = (id(advance), size)
+            if key not in _ROLLOUTS:
+                _ROLLOUTS[key] = advance.mapaccum(size)
+            times = np.arange(done, done + size, dtype=float) * (scenario.steps_per_sample
+                                                                * scenario.sim.dt)
+            states, chunk = _ROLLOUTS[key](joint, times.reshape(1, -1),
+                                           noise[:, done:done + size], gains, world)
+            joint = np.asarray(states[:, -1]).ravel()
+            rows.append(np.asarray(chunk).T)
+            done += size
+    return np.vstack(rows)
+
+
+def series_metrics(config: Config, controller: str, data: np.ndarray) -> dict[str, float]:
+    """The runs.csv numbers of one simulation from its per-sample rows."""
+    table = {name: data[:, i] for i, name in enumerate(SERIES_COLUMNS)}
+    finite = bool(np.all(np.isfinite(data)))
+    scores = {name: math.nan for name in METRIC_COLUMNS}
+    scores["finite"] = 1.0 if finite else 0.0
+    scores["converged"] = 0.0
+    if not finite:
+        return scores
+    scores.update(metrics.tracking_metrics(table))
+    t = table["t"]
+    final = t >= t[-1] - FINAL_WINDOW * (t[-1] - t[0])
+    position = np.hypot(table["x_e"], table["y_e"])
+    scores["final_position_error"] = float(position[final].max())
+    scores["final_heading_error"] = float(np.abs(table["theta_e"][final]).max())
+    scores["converged"] = float(scores["final_position_error"] <= CONVERGED_POSITION
+                                and scores["final_heading_error"] <= CONVERGED_HEADING)
+    p = dict(zip(names.CONTROLLER_PARAMETERS, config.controller_vector()))
+    lyapunov = (0.5 * (table["x_e"] ** 2 + table["y_e"] ** 2)
+                + (1 - np.cos(table["theta_e"])) / p["k2"]
+                + 0.5 * (table["s1"] ** 2 + table["s2"] ** 2))
+    star = [float(np.abs(table["delta1"]).max()), float(np.abs(table["delta2"]).max())]
+    if controller == "asmc":
+        lyapunov = lyapunov + (table["gamma1"] - star[0]) ** 2 / (2 * p["rho_1"]) \
+            + (table["gamma2"] - star[1]) ** 2 / (2 * p["rho_2"])
+    scores["max_lyapunov"] = float(lyapunov.max())
+    scores["max_gamma"] = float(max(table["gamma1"].max(), table["gamma2"].max()))
+    scores["gamma_star_1"], scores["gamma_star_2"] = star
+    scores["max_integral"] = float(max(np.abs(table["integral_v"]).max(),
+                                       np.abs(table["integral_w"]).max()))
+    scores["saturated_fraction"] = float(table["saturated"].mean())
+    return scores
+
+
+def python_metrics(config: Config, sample: RunSample, controller: str) -> dict[str, float]:
+    """runs.csv numbers of one simulation by the Python rollout."""
+    return series_metrics(config, controller, python_series(config, sample, controller))
+
+
+#: The simulator behind every campaign run (switch here, one line).
+BACKEND = python_metrics
+
+
+def run_one(config: Config, sample: RunSample, controller: str) -> dict[str, float]:
+    """runs.csv numbers of one run with one controller."""
+    return BACKEND(config, sample, controller)

@@ -1,0 +1,129 @@
+"""``wmr-asmc sweep``: Monte Carlo campaign over parameter uncertainty.
+
+``wmr-asmc sweep --config FILE --runs N --seed S --out DIR [--workers K]
+[--scheduler ADDRESS] [--plot]`` writes ``DIR/runs.csv`` (two rows per run:
+SMC and ASMC on the same sampled world) and ``DIR/summary.json``;
+``--replay SEED`` re-runs one run from its seed alone and also writes its
+per-sample series ``DIR/replay_<controller>.csv``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from model import config as configuration
+from model.parameters import CONTROLLERS, ConfigError
+from sim import output
+
+from . import backend, runner, summary
+from .sampling import Ranges, draw
+
+__all__ = ["add_arguments", "run"]
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a whole number >= 1") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a whole number >= 1")
+    return value
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a whole number in [0, 2^64)") \
+            from None
+    if not 0 <= value < 2**64:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a whole number in [0, 2^64)")
+    return value
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--config", type=Path, required=True,
+                        help="TOML scenario file (spec section 8): the nominal world")
+    parser.add_argument("--runs", type=_positive_int, default=1000,
+                        help="sampled parameter sets, each run with SMC and ASMC (default 1000)")
+    parser.add_argument("--seed", type=_seed, default=0, help="campaign seed (default 0)")
+    parser.add_argument("--out", type=Path, required=True, help="output directory")
+    parser.add_argument("--workers", type=_positive_int, default=None,
+                        help="local worker processes (default: all cores)")
+    parser.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                        help="run on an existing Dask cluster, e.g. tcp://127.0.0.1:8786")
+    parser.add_argument("--replay", type=_seed, metavar="SEED", default=None,
+                        help="re-run the one run with this run seed (from runs.csv)")
+    parser.add_argument("--plot", action="store_true",
+                        help="also write metric_distributions.png and worst_path.png")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
+
+
+def _series_tables(config, seed: int) -> dict[str, dict[str, np.ndarray]]:
+    sample = draw(config, 0, seed)
+    tables = {}
+    for kind in CONTROLLERS:
+        data = backend.python_series(config, sample, kind)
+        tables[kind] = {name: data[:, i] for i, name in enumerate(backend.SERIES_COLUMNS)}
+    return tables
+
+
+def run(args: argparse.Namespace) -> int:
+    # Everything is validated before anything is written: a bad config leaves
+    # an earlier campaign's files as they were.
+    config = configuration.load(args.config)
+    if args.replay is not None:
+        return _replay(config, args)
+    started = time.perf_counter()
+    rows = runner.run_campaign(config, args.runs, args.seed, workers=args.workers,
+                               scheduler=args.scheduler, progress=not args.quiet)
+    elapsed = time.perf_counter() - started
+    content = summary.summarise(rows, config_path=str(args.config), seed=args.seed,
+                                runs=args.runs, out=str(args.out),
+                                ranges=Ranges().describe(),
+                                backend_name=backend.BACKEND.__name__)
+    summary.write_runs(args.out / "runs.csv", rows)
+    summary.write_summary(args.out / "summary.json", content)
+    written = [args.out / "runs.csv", args.out / "summary.json"]
+    if args.plot:
+        from . import plots
+        written.append(plots.write_distributions(rows, args.out))
+        worst_seed = content["worst"]["seed"]
+        written.append(plots.write_worst_path(_series_tables(config, worst_seed),
+                                              worst_seed, args.out))
+    for kind in CONTROLLERS:
+        entry = content["controllers"][kind]
+        print(f"{kind.upper():5s} converged {entry['converged']}/{entry['runs']} "
+              f"({entry['convergence_rate']:.1%}), median mse "
+              f"{entry['percentiles']['mse']['p50']}", file=sys.stderr)
+    print(f"{args.runs} runs x {len(CONTROLLERS)} controllers in {elapsed:.1f} s",
+          file=sys.stderr)
+    for path in written:
+        print(path)
+    return 0
+
+
+def _replay(config, args: argparse.Namespace) -> int:
+    if args.scheduler:
+        raise ConfigError("--replay runs locally; drop --scheduler")
+    rows = runner.run_campaign(config, 1, 0, workers=1, progress=False, seeds=[args.replay])
+    summary.write_runs(args.out / "runs.csv", rows)
+    written = [args.out / "runs.csv"]
+    tables = _series_tables(config, args.replay)
+    for kind, table in tables.items():
+        path = args.out / f"replay_{kind}.csv"
+        names = backend.SERIES_COLUMNS
+        output.write_csv(path, names, np.column_stack([table[n] for n in names]))
+        written.append(path)
+    if args.plot:
+        from . import plots
+        written.append(plots.write_worst_path(tables, args.replay, args.out))
+    for path in written:
+        print(path)
+    return 0

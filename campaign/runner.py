@@ -1,0 +1,121 @@
+"""Run a campaign's simulations on local processes or on a Dask cluster.
+
+Work is cut into batches of runs; a batch is a pure function of the base
+config, the ranges and its runs' seeds, so where it runs (this process, a
+local process pool, a Dask worker) cannot change its numbers.  Results are
+put back in run order before anything is written.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import os
+import sys
+import time
+from typing import Callable, Iterable
+
+from model.parameters import CONTROLLERS, Config
+
+from . import backend
+from .sampling import SAMPLED_COLUMNS, Ranges, RunSample, draw, run_seeds
+
+__all__ = ["COLUMNS", "run_batch", "run_campaign", "Progress"]
+
+#: runs.csv columns, in order: the sampled run, the controller, its numbers.
+COLUMNS = SAMPLED_COLUMNS + ["controller"] + backend.METRIC_COLUMNS
+
+
+def run_batch(config: Config, samples: list[RunSample]) -> list[dict]:
+    """runs.csv rows of some runs, each with both controllers (SMC then ASMC)."""
+    rows = []
+    for sample in samples:
+        for controller in CONTROLLERS:
+            scores = backend.run_one(config, sample, controller)
+            rows.append({**sample.columns(), "controller": controller, **scores})
+    return rows
+
+
+class Progress:
+    """A one-line progress bar on stderr (runs done, rate, time left)."""
+
+    def __init__(self, total: int, enabled: bool = True, stream=sys.stderr):
+        self.total, self.enabled, self.stream = total, enabled, stream
+        self.done, self.start = 0, time.perf_counter()
+
+    def advance(self, count: int) -> None:
+        self.done += count
+        if not self.enabled:
+            return
+        elapsed = time.perf_counter() - self.start
+        rate = self.done / elapsed if elapsed > 0 else 0.0
+        left = (self.total - self.done) / rate if rate > 0 else 0.0
+        width = 30
+        filled = int(width * self.done / max(1, self.total))
+        print(f"\r  [{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total} runs"
+              f"  {rate:6.1f} runs/s  {left:5.0f} s left", end="", file=self.stream,
+              flush=True)
+        if self.done >= self.total:
+            print(file=self.stream, flush=True)
+
+
+def _batches(samples: list[RunSample], workers: int) -> list[list[RunSample]]:
+    # Several batches per worker keep the progress bar moving and the load balanced.
+    size = max(1, min(25, len(samples) // max(1, 4 * workers)))
+    return [samples[i:i + size] for i in range(0, len(samples), size)]
+
+
+def _local(config, batches, workers, progress) -> Iterable[tuple[int, list[dict]]]:
+    if workers == 1:
+        for index, batch in enumerate(batches):
+            rows = run_batch(config, batch)
+            progress.advance(len(batch))
+            yield index, rows
+        return
+    with concurrent.futures.ProcessPoolExecutor(max_workers=workers) as pool:
+        futures = {pool.submit(run_batch, config, batch): index
+                   for index, batch in enumerate(batches)}
+        for future in concurrent.futures.as_completed(futures):
+            progress.advance(len(batches[futures[future]]))
+            yield futures[future], future.result()
+
+
+def _dask(config, batches, address, progress) -> Iterable[tuple[int, list[dict]]]:
+    from dask.distributed import Client, as_completed
+
+    with Client(address) as client:
+        futures = [client.submit(run_batch, config, batch, pure=False, key=f"wmr-batch-{i}-"
+                                 f"{batch[0].seed}") for i, batch in enumerate(batches)]
+        order = {future.key: index for index, future in enumerate(futures)}
+        for future in as_completed(futures):
+            index = order[future.key]
+            rows = future.result()
+            progress.advance(len(batches[index]))
+            yield index, rows
+
+
+def run_campaign(config: Config, runs: int, seed: int, ranges: Ranges = Ranges(),
+                 workers: int | None = None, scheduler: str | None = None,
+                 progress: bool = True,
+                 seeds: list[int] | None = None) -> list[dict]:
+    """All runs.csv rows of a campaign, in run order (2 rows per run).
+
+    Parameters
+    ----------
+    runs : number of sampled parameter sets (each simulated with both controllers)
+    seed : campaign seed S; run i uses :func:`campaign.sampling.run_seeds` (S)[i]
+    workers : local processes (default: all cores); ignored with ``scheduler``
+    scheduler : address of a running Dask scheduler, e.g. ``tcp://host:8786``
+    seeds : explicit run seeds instead of those derived from ``seed`` (replay)
+    """
+    if seeds is None:
+        seeds = run_seeds(seed, runs)
+    samples = [draw(config, index, run_seed, ranges) for index, run_seed in enumerate(seeds)]
+    workers = workers or os.cpu_count() or 1
+    batches = _batches(samples, workers)
+    bar = Progress(len(samples), progress)
+    source: Callable = _dask if scheduler else _local
+    results = source(config, batches, scheduler if scheduler else workers, bar)
+    ordered: list[list[dict] | None] = [None] * len(batches)
+    for index, rows in results:
+        ordered[index] = rows
+    return [row for rows in ordered for row in rows]

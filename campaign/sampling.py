@@ -1,0 +1,140 @@
+"""What a campaign varies, and how one run's values follow from its seed.
+
+A campaign of N runs with seed S gives run i the seed
+``SeedSequence(S).spawn(N)[i]`` folded to one 64-bit integer
+(:func:`run_seeds`); a child's key does not depend on N, so run i of a
+100-run and of a 1,000-run campaign are the same run.  Everything random in
+run i (its parameters and its sensor-noise sequence) comes from
+``numpy.random.default_rng(run_seed)`` alone, so any run replays from that one
+number: ``wmr-asmc sweep --config FILE --replay SEED``.
+
+Each run is simulated with both controllers, with the same sampled world and
+the same noise sequence (common random numbers), so their difference is the
+controller's.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from model.parameters import Config, ConfigError
+
+__all__ = ["Ranges", "RunSample", "run_seeds", "draw", "apply", "SAMPLED_COLUMNS",
+           "CONTROL_RATES"]
+
+#: Candidate controller rates [Hz]; those whose period is not a whole multiple
+#: of the config's dt are dropped.
+CONTROL_RATES = (100.0, 200.0, 250.0, 500.0, 1000.0)
+
+
+@dataclass(frozen=True)
+class Ranges:
+    """Uniform sampling intervals of the default campaign (README, "Campaigns").
+
+    Scales are relative to the config's nominal robot, which the controller
+    keeps using; offsets are added to the config's q0.
+    """
+
+    mass_scale: tuple[float, float] = (0.5, 1.5)             #: true m / nominal m
+    inertia_scale: tuple[float, float] = (0.5, 1.5)          #: true I / nominal I
+    disturbance_amplitude: tuple[float, float] = (0.0, 1.0)  #: [m/s^2, rad/s^2]
+    disturbance_frequency: tuple[float, float] = (0.2, 5.0)  #: [rad/s]
+    position_offset: tuple[float, float] = (-0.5, 0.5)       #: added to x0, y0 [m]
+    heading_offset: tuple[float, float] = (-math.pi / 6, math.pi / 6)  #: added to theta0 [rad]
+    position_noise: tuple[float, float] = (0.0, 0.01)        #: std of x, y noise [m]
+    heading_noise: tuple[float, float] = (0.0, 0.01)         #: std of theta noise [rad]
+    velocity_noise: tuple[float, float] = (0.0, 0.02)        #: std of v [m/s], w [rad/s] noise
+    control_rates: tuple[float, ...] = CONTROL_RATES         #: [Hz], chosen uniformly
+
+    def describe(self) -> dict:
+        return {key: list(value) for key, value in asdict(self).items()}
+
+
+@dataclass(frozen=True)
+class RunSample:
+    """The sampled values of one run (one row group of runs.csv)."""
+
+    run: int
+    seed: int
+    mass_scale: float
+    inertia_scale: float
+    disturbance_amplitude: float
+    disturbance_frequency: float
+    x0: float
+    y0: float
+    theta0: float
+    position_noise: float
+    heading_noise: float
+    velocity_noise: float
+    control_rate: float
+    noise_seed: int = field(default=0)
+
+    def columns(self) -> dict[str, float]:
+        return asdict(self)
+
+
+#: runs.csv columns that describe the sampled run, in order.
+SAMPLED_COLUMNS = list(RunSample.__dataclass_fields__)
+
+
+def run_seeds(seed: int, runs: int) -> list[int]:
+    """Per-run 64-bit seeds of a campaign, independent of ``runs`` for each index."""
+    if seed < 0:
+        raise ConfigError(f"--seed = {seed}: must be >= 0")
+    children = np.random.SeedSequence(seed).spawn(runs)
+    return [int(child.generate_state(1, np.uint64)[0]) for child in children]
+
+
+def _rates(config: Config, ranges: Ranges) -> list[float]:
+    usable = []
+    for rate in ranges.control_rates:
+        ratio = (1.0 / rate) / config.sim.dt
+        if abs(ratio - round(ratio)) <= 1e-9 * max(1.0, ratio) and round(ratio) >= 1:
+            usable.append(rate)
+    if not usable:
+        raise ConfigError(f"sim.dt = {config.sim.dt:g}: no campaign control rate "
+                          f"{list(ranges.control_rates)} Hz has a period that is a whole "
+                          "multiple of dt")
+    return usable
+
+
+def draw(config: Config, run: int, seed: int, ranges: Ranges = Ranges()) -> RunSample:
+    """The sampled values of run ``run`` from its own ``seed`` (nothing else)."""
+    rng = np.random.default_rng(seed)
+
+    def uniform(interval):
+        return float(rng.uniform(interval[0], interval[1]))
+
+    x0, y0, theta0 = config.scenario.q0
+    rates = _rates(config, ranges)
+    values = dict(
+        mass_scale=uniform(ranges.mass_scale),
+        inertia_scale=uniform(ranges.inertia_scale),
+        disturbance_amplitude=uniform(ranges.disturbance_amplitude),
+        disturbance_frequency=uniform(ranges.disturbance_frequency),
+        x0=x0 + uniform(ranges.position_offset),
+        y0=y0 + uniform(ranges.position_offset),
+        theta0=theta0 + uniform(ranges.heading_offset),
+        position_noise=uniform(ranges.position_noise),
+        heading_noise=uniform(ranges.heading_noise),
+        velocity_noise=uniform(ranges.velocity_noise),
+        control_rate=float(rates[int(rng.integers(len(rates)))]),
+        # The noise generator gets its own seed so a backend can draw it anywhere
+        # (numpy here, the C simulator's generator there).
+        noise_seed=int(rng.integers(0, 2**63 - 1)),
+    )
+    return RunSample(run=run, seed=seed, **values)
+
+
+def apply(config: Config, sample: RunSample, controller: str) -> Config:
+    """The scenario one simulation of the run runs (noise is the backend's)."""
+    return config.with_values(
+        plant={"mass_scale": sample.mass_scale, "inertia_scale": sample.inertia_scale},
+        scenario={"controller": controller, "disturbance": True,
+                  "disturbance_amplitude": sample.disturbance_amplitude,
+                  "disturbance_frequency": sample.disturbance_frequency,
+                  "q0": (sample.x0, sample.y0, sample.theta0)},
+        sim={"control_rate": sample.control_rate})

@@ -1,0 +1,183 @@
+"""``wmr-asmc sweep``: columns, summary, reproducibility, replay, Dask = local pool."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from campaign import backend, sampling
+from campaign.summary import read_runs
+from model import config as configuration
+from wmr_asmc.cli import main
+
+SHORT = """preset = "realistic"
+[scenario]
+trajectory = "eight"
+duration = 2.0
+"""
+
+#: Public runs.csv columns named by issue 6 (sampled values, controller, results).
+REQUIRED_COLUMNS = ["run", "seed", "controller", "mass_scale", "inertia_scale",
+                    "disturbance_amplitude", "disturbance_frequency", "x0", "y0", "theta0",
+                    "position_noise", "heading_noise", "velocity_noise", "control_rate",
+                    "x_e", "y_e", "theta_e", "mse", "chatter", "converged",
+                    "max_lyapunov", "max_gamma"]
+
+
+@pytest.fixture(scope="module")
+def short_config(tmp_path_factory):
+    path = tmp_path_factory.mktemp("campaign") / "short.toml"
+    path.write_text(SHORT, encoding="utf-8")
+    return path
+
+
+@pytest.fixture(scope="module")
+def local_sweep(short_config, tmp_path_factory):
+    out = tmp_path_factory.mktemp("local")
+    code = main(["sweep", "--config", str(short_config), "--runs", "8", "--seed", "11",
+                 "--out", str(out), "--workers", "2", "--quiet"])
+    assert code == 0
+    return out
+
+
+def test_campaign_sweep_writes_expected_columns_and_summary(local_sweep):
+    header = (local_sweep / "runs.csv").read_text().splitlines()[0].split(",")
+    for column in REQUIRED_COLUMNS:
+        assert column in header, column
+    rows = read_runs(local_sweep / "runs.csv")
+    assert len(rows) == 16
+    assert [r["run"] for r in rows] == [i // 2 for i in range(16)]
+    assert [r["controller"] for r in rows] == ["smc", "asmc"] * 8
+    for smc, asmc in zip(rows[0::2], rows[1::2]):
+        for column in sampling.SAMPLED_COLUMNS:
+            assert smc[column] == asmc[column], column   # same world for both
+        assert 0.5 <= smc["mass_scale"] <= 1.5 and 0.5 <= smc["inertia_scale"] <= 1.5
+        assert abs(smc["x0"] + 5.0) <= 0.5 and abs(smc["y0"] + 1.0) <= 0.5
+        assert smc["control_rate"] in (100.0, 200.0, 250.0, 500.0, 1000.0)
+        assert smc["max_gamma"] == 1.0                    # SMC: K of the preset
+        assert asmc["max_gamma"] <= 50.0 + 1e-12          # realistic bound on Gamma_hat
+    summary = json.loads((local_sweep / "summary.json").read_text())
+    assert summary["runs"] == 8 and summary["seed"] == 11
+    for kind in ("smc", "asmc"):
+        entry = summary["controllers"][kind]
+        kind_rows = [r for r in rows if r["controller"] == kind]
+        assert entry["runs"] == 8
+        assert entry["converged"] == sum(r["converged"] for r in kind_rows)
+        assert entry["convergence_rate"] == entry["converged"] / 8
+        mse = np.array([r["mse"] for r in kind_rows])
+        assert entry["percentiles"]["mse"]["p50"] == pytest.approx(np.median(mse))
+        assert entry["percentiles"]["mse"]["max"] == mse.max()
+    worst = summary["worst"]
+    worst_row = max(rows, key=lambda r: r["mse"])
+    assert (worst["seed"], worst["controller"]) == (worst_row["seed"], worst_row["controller"])
+    assert f"--replay {worst_row['seed']}" in worst["replay"]
+    assert "converged" in summary["definitions"] and "max_lyapunov" in summary["definitions"]
+
+
+def test_campaign_sweep_same_seed_same_bytes_other_seed_differs(short_config, local_sweep,
+                                                                  tmp_path):
+    again = tmp_path / "again"
+    assert main(["sweep", "--config", str(short_config), "--runs", "8", "--seed", "11",
+                 "--out", str(again), "--workers", "1", "--quiet"]) == 0
+    assert (again / "runs.csv").read_bytes() == (local_sweep / "runs.csv").read_bytes()
+    # summary.json differs only where it names the output directory (replay commands).
+    assert (again / "summary.json").read_text().replace(str(again), "OUT") == \
+        (local_sweep / "summary.json").read_text().replace(str(local_sweep), "OUT")
+    other = tmp_path / "other"
+    assert main(["sweep", "--config", str(short_config), "--runs", "8", "--seed", "12",
+                 "--out", str(other), "--quiet"]) == 0
+    assert (other / "runs.csv").read_bytes() != (local_sweep / "runs.csv").read_bytes()
+
+
+def test_campaign_sweep_dask_cluster_equals_local_pool(short_config, local_sweep, tmp_path):
+    from dask.distributed import LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                      dashboard_address=None) as cluster:
+        code = main(["sweep", "--config", str(short_config), "--runs", "8", "--seed", "11",
+                     "--out", str(tmp_path), "--scheduler", cluster.scheduler_address,
+                     "--quiet"])
+    assert code == 0
+    assert (tmp_path / "runs.csv").read_bytes() == (local_sweep / "runs.csv").read_bytes()
+
+
+def test_campaign_sweep_replays_one_run_by_its_seed(short_config, local_sweep, tmp_path):
+    rows = read_runs(local_sweep / "runs.csv")
+    chosen = rows[2 * 5:2 * 5 + 2]                        # run 5, both controllers
+    assert main(["sweep", "--config", str(short_config), "--replay", str(chosen[0]["seed"]),
+                 "--out", str(tmp_path)]) == 0
+    replayed = read_runs(tmp_path / "runs.csv")
+    assert len(replayed) == 2
+    for original, again in zip(chosen, replayed):
+        for column, value in original.items():
+            if column != "run":
+                assert again[column] == value or (math.isnan(value) and math.isnan(again[column])), column
+    series = (tmp_path / "replay_asmc.csv").read_text().splitlines()
+    assert series[0].split(",") == backend.SERIES_COLUMNS
+    assert len(series) > 2
+
+
+def test_campaign_run_seeds_do_not_depend_on_campaign_size():
+    assert sampling.run_seeds(7, 3) == sampling.run_seeds(7, 50)[:3]
+    assert len(set(sampling.run_seeds(7, 1000))) == 1000
+    nominal = configuration.scenario("eight", preset="realistic")
+    seed = sampling.run_seeds(7, 50)[42]
+    # The run index is a label: the values come from the seed alone.
+    assert {**sampling.draw(nominal, 42, seed).columns(), "run": 0} == \
+        sampling.draw(nominal, 0, seed).columns()
+
+
+def test_campaign_noiseless_run_equals_python_simulation(simulated):
+    """The campaign's rollout with zero noise is the lead's sampled simulation."""
+    nominal = configuration.scenario("eight", preset="realistic").with_values(
+        scenario={"duration": 3.0})
+    sample = sampling.RunSample(run=0, seed=1, mass_scale=1.3, inertia_scale=0.6,
+                                disturbance_amplitude=0.7, disturbance_frequency=2.0,
+                                x0=-5.2, y0=-0.8, theta0=0.3, position_noise=0.0,
+                                heading_noise=0.0, velocity_noise=0.0, control_rate=250.0,
+                                noise_seed=3)
+    for kind in ("smc", "asmc"):
+        data = backend.python_series(nominal, sample, kind)
+        mine = {name: data[:, i] for i, name in enumerate(backend.SERIES_COLUMNS)}
+        theirs = simulated(sampling.apply(nominal, sample, kind)).table
+        assert len(mine["t"]) == len(theirs["t"]) == 751
+        for column in ("t", "x", "y", "theta", "v", "w", "x_e", "y_e", "s1", "s2",
+                       "gamma1", "gamma2", "tau_r", "tau_l", "volt_r", "volt_l"):
+            assert np.max(np.abs(mine[column] - theirs[column])) <= 1e-9, (kind, column)
+
+
+def test_campaign_lyapunov_and_uncertainty_from_an_independent_formula():
+    """max V of a run against numpy on its own series, and delta from (25) by hand."""
+    nominal = configuration.scenario("eight", preset="realistic").with_values(
+        scenario={"duration": 2.0})
+    sample = sampling.draw(nominal, 0, sampling.run_seeds(4, 1)[0])
+    data = backend.python_series(nominal, sample, "asmc")
+    table = {name: data[:, i] for i, name in enumerate(backend.SERIES_COLUMNS)}
+    scores = backend.series_metrics(nominal, "asmc", data)
+    k2, rho = nominal.kinematic.k2, nominal.adaptive.rho
+    # delta = (E_true - E_nominal) tau_applied + tau_d; tau_applied from the motor model.
+    robot, motor = nominal.robot, nominal.motor
+    half, r = robot.wheel_separation / 2, robot.wheel_radius
+    right = (table["v"] + half * table["w"]) / r
+    left = (table["v"] - half * table["w"]) / r
+    gain = motor.gear_ratio * motor.torque_constant / motor.armature_resistance
+    emf = motor.back_emf_constant * motor.gear_ratio
+    tau_r = gain * (table["volt_r"] - emf * right)
+    tau_l = gain * (table["volt_l"] - emf * left)
+    m_true, i_true = robot.mass * sample.mass_scale, robot.inertia * sample.inertia_scale
+    delta1 = (1 / (m_true * r) - 1 / (robot.mass * r)) * (tau_r + tau_l) \
+        + sample.disturbance_amplitude * np.sin(sample.disturbance_frequency * table["t"])
+    delta2 = (half / (i_true * r) - half / (robot.inertia * r)) * (tau_r - tau_l) \
+        + sample.disturbance_amplitude * np.cos(sample.disturbance_frequency * table["t"])
+    assert np.max(np.abs(delta1 - table["delta1"])) <= 1e-9
+    assert np.max(np.abs(delta2 - table["delta2"])) <= 1e-9
+    star = [np.abs(delta1).max(), np.abs(delta2).max()]
+    v = 0.5 * (table["x_e"] ** 2 + table["y_e"] ** 2) + (1 - np.cos(table["theta_e"])) / k2 \
+        + 0.5 * (table["s1"] ** 2 + table["s2"] ** 2) \
+        + (table["gamma1"] - star[0]) ** 2 / (2 * rho[0]) \
+        + (table["gamma2"] - star[1]) ** 2 / (2 * rho[1])
+    assert scores["max_lyapunov"] == pytest.approx(v.max(), rel=1e-9)
+    assert scores["gamma_star_1"] == pytest.approx(star[0], rel=1e-9)
