@@ -1,0 +1,252 @@
+"""TOML configuration (spec section 8): every validated key rejects a bad value
+with an error naming the key and the allowed range.
+
+The expected ranges below are written from the spec and the physics (a mass
+is > 0, a voltage limit >= 0 with 0 meaning "none", ...), not read from
+``model.config.SCHEMA``; a coverage test makes sure every key of the schema
+has a row here, so a new key cannot go untested.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+import pytest
+
+from model import config
+from model.parameters import ConfigError
+
+#: key -> (kind, a good value, lower bound, lower bound excluded?, a wrong-type value)
+#: kind "real", "pair", "triple": the lower bound is checked exactly at its edge.
+NUMERIC = {
+    "robot.mass": ("real", 5.0, 0.0, True),
+    "robot.inertia": ("real", 2.5, 0.0, True),
+    "robot.wheel_separation": ("real", 0.3, 0.0, True),
+    "robot.wheel_radius": ("real", 0.03, 0.0, True),
+    "motor.armature_resistance": ("real", 2.18, 0.0, True),
+    "motor.torque_constant": ("real", 0.0116, 0.0, True),
+    "motor.back_emf_constant": ("real", 0.0116, 0.0, False),
+    "motor.gear_ratio": ("real", 30.0, 0.0, True),
+    "motor.voltage_limit": ("real", 12.0, 0.0, False),          # 0 = no saturation
+    "kinematic.k1": ("real", 1.0, 0.0, True),                   # spec 4: k_i > 0
+    "kinematic.k2": ("real", 5.0, 0.0, True),
+    "kinematic.k3": ("real", 2.0, 0.0, True),
+    "sliding.beta": ("real", 5.0, 0.0, True),                   # beta > 0
+    "sliding.epsilon": ("real", 0.05, 0.0, True),               # epsilon > 0
+    "sliding.switching_gain": ("pair", [1.0, 1.0], 0.0, False),
+    "adaptive.rho": ("pair", [50.0, 50.0], 0.0, True),          # rho_i > 0
+    "adaptive.gamma0": ("pair", [0.0, 0.0], 0.0, False),
+    "adaptive.gamma_max": ("pair", [0.0, 0.0], 0.0, False),     # 0 = unbounded
+    "safety.integral_limit": ("pair", [0.0, 0.0], 0.0, False),  # 0 = unbounded
+    "plant.mass_scale": ("real", 1.0, 0.0, True),
+    "plant.inertia_scale": ("real", 1.0, 0.0, True),
+    "scenario.duration": ("real", 1.0, 0.0, True),
+    "scenario.q0": ("triple", [0.0, 0.0, 0.0], None, False),    # any finite posture
+    "scenario.disturbance_amplitude": ("real", 0.5, 0.0, False),
+    "scenario.disturbance_frequency": ("real", 1.0, 0.0, False),
+    "scenario.payload_time": ("real", 10.0, 0.0, False),
+    "scenario.payload_factor": ("real", 0.5, None, False),      # see the payload test
+    "sim.dt": ("real", 0.001, 0.0, True),
+    "sim.control_rate": ("real", 0.0, 0.0, False),              # 0 = continuous
+}
+CHOICES = {
+    "scenario.trajectory": ("line", "eight"),
+    "scenario.controller": ("smc", "asmc"),
+}
+BOOLEANS = ["safety.anti_windup", "scenario.disturbance", "scenario.payload"]
+TEXTS = ["reference.x", "reference.y"]
+
+INTERVAL = re.compile(r"([\[(])\s*(-?inf|[-+0-9.e]+)\s*,\s*(-?inf|[-+0-9.e]+)\s*([\])])")
+
+
+def toml_value(value) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return f'"{value}"'
+    if isinstance(value, float) and math.isnan(value):
+        return "nan"
+    if isinstance(value, float) and math.isinf(value):
+        return "inf" if value > 0 else "-inf"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(toml_value(item) for item in value) + "]"
+    return repr(value)
+
+
+def toml_with(key: str, value, extra: str = "") -> str:
+    section, name = key.split(".")
+    return f"{extra}[{section}]\n{name} = {toml_value(value)}\n"
+
+
+def rejection(key: str, value, extra: str = "") -> str:
+    with pytest.raises(ConfigError) as caught:
+        config.from_toml(toml_with(key, value, extra), "bad.toml")
+    message = str(caught.value)
+    assert key in message, f"message does not name {key}: {message}"
+    return message
+
+
+def interval(message: str) -> tuple[str, float, float, str]:
+    found = INTERVAL.search(message)
+    assert found, f"no allowed range in the message: {message}"
+    opening, low, high, closing = found.groups()
+    return opening, float(low), float(high), closing
+
+
+def with_element(good, index, value):
+    changed = list(good)
+    changed[index] = value
+    return changed
+
+
+def bad_values(kind, good, low, low_open):
+    """Out-of-range values: at or below the lower edge, not finite."""
+    if kind == "real":
+        values = [float("nan"), float("inf")]
+        if low is not None:
+            values.append(low if low_open else low - 0.5)
+        return values
+    values = [with_element(good, len(good) - 1, float("inf"))]
+    if low is not None:
+        values.append(with_element(good, 0, low if low_open else low - 0.5))
+    return values
+
+
+def test_config_validation_table_covers_every_schema_key():
+    schema_keys = {f"{section}.{key}" for section, (_, keys) in config.SCHEMA.items()
+                   for key in keys}
+    tested = set(NUMERIC) | set(CHOICES) | set(BOOLEANS) | set(TEXTS)
+    assert schema_keys == tested, (f"untested: {sorted(schema_keys - tested)}, "
+                                   f"not in the schema: {sorted(tested - schema_keys)}")
+
+
+@pytest.mark.parametrize("key", sorted(NUMERIC))
+def test_config_validation_numeric_key_out_of_range_names_key_and_range(key):
+    kind, good, low, low_open = NUMERIC[key]
+    for value in bad_values(kind, good, low, low_open):
+        message = rejection(key, value)
+        opening, low_shown, high_shown, closing = interval(message)
+        if kind == "real" and math.isfinite(value):
+            inside = (value > low_shown if opening == "(" else value >= low_shown) \
+                and (value < high_shown if closing == ")" else value <= high_shown)
+            assert not inside, f"{value} rejected but inside the range shown: {message}"
+        if low is not None:
+            assert low_shown == low and (opening == "(") == low_open, message
+
+
+@pytest.mark.parametrize("key", sorted(NUMERIC))
+def test_config_validation_numeric_key_accepts_edge_of_range(key):
+    """The good value and the value at (or just inside) the lower edge load."""
+    kind, good, low, low_open = NUMERIC[key]
+    config.from_toml(toml_with(key, good))
+    if low is None or key in ("sim.dt", "sim.control_rate", "scenario.duration"):
+        return      # their edges interact with other keys: tested below
+    edge = low + 1e-3 if low_open else low
+    config.from_toml(toml_with(key, edge if kind == "real" else with_element(good, 0, edge)))
+
+
+@pytest.mark.parametrize("key", sorted(NUMERIC))
+def test_config_validation_numeric_key_wrong_type(key):
+    kind, good, _, _ = NUMERIC[key]
+    wrong = ["five", True] if kind == "real" else ["five", 1.0, list(good) + [1.0], list(good)[:-1]]
+    if kind != "real":
+        wrong.append(with_element(good, 0, "five"))
+    for value in wrong:
+        message = rejection(key, value)
+        assert "number" in message, message
+
+
+@pytest.mark.parametrize("key", sorted(CHOICES))
+def test_config_validation_choice_key_lists_allowed_values(key):
+    for value in ("circle", 5, True):
+        message = rejection(key, value)
+        for allowed in CHOICES[key]:
+            assert f'"{allowed}"' in message, message
+
+
+@pytest.mark.parametrize("key", BOOLEANS)
+def test_config_validation_boolean_key_rejects_non_boolean(key):
+    for value in ("true", 1, 0.0):
+        message = rejection(key, value)
+        assert "true" in message and "false" in message, message
+
+
+@pytest.mark.parametrize("key", TEXTS)
+def test_config_validation_text_key_rejects_non_string(key):
+    for value in (5, [1.0], True):
+        assert "string" in rejection(key, value)
+
+
+def test_config_validation_payload_factor_keeps_mass_positive():
+    # the true mass after the step is (1 + factor) m: factor <= -1 is no robot
+    for value in (-1.0, -2.0):
+        message = rejection("scenario.payload_factor", value)
+        _, low_shown, _, _ = interval(message)
+        assert low_shown >= -1.0, message
+
+
+def test_config_validation_unknown_section_names_it_and_the_allowed_ones():
+    with pytest.raises(ConfigError) as caught:
+        config.from_toml("[robto]\nmass = 5.0\n")
+    message = str(caught.value)
+    assert "robto" in message and "robot" in message and "scenario" in message
+
+
+def test_config_validation_unknown_key_names_it_and_the_allowed_ones():
+    with pytest.raises(ConfigError) as caught:
+        config.from_toml("[robot]\nmas = 5.0\n")
+    message = str(caught.value)
+    assert "robot.mas" in message and "mass" in message and "wheel_radius" in message
+
+
+def test_config_validation_section_must_be_a_table():
+    with pytest.raises(ConfigError, match="robot"):
+        config.from_toml("robot = 5.0\n")
+
+
+def test_config_validation_unknown_preset_lists_presets():
+    with pytest.raises(ConfigError) as caught:
+        config.from_toml('preset = "fast"\n')
+    message = str(caught.value)
+    assert "preset" in message and '"paper"' in message and '"realistic"' in message
+
+
+def test_config_validation_invalid_toml_names_source_and_line():
+    with pytest.raises(ConfigError) as caught:
+        config.from_toml("[robot]\nmass = = 5\n", "bad.toml")
+    message = str(caught.value)
+    assert "bad.toml" in message and "line 2" in message
+
+
+@pytest.mark.parametrize("rate", [300.0, 2000.0, 1500.0])
+def test_config_validation_control_period_must_be_whole_multiple_of_dt(rate):
+    # dt = 1 ms: 1/300 s = 3.33 dt, 1/2000 s = 0.5 dt, 1/1500 s = 0.67 dt
+    with pytest.raises(ConfigError) as caught:
+        config.from_toml(f"[sim]\ndt = 0.001\ncontrol_rate = {rate}\n")
+    message = str(caught.value)
+    assert "sim.control_rate" in message and "sim.dt" in message
+
+
+@pytest.mark.parametrize("rate, steps", [(1000.0, 1), (500.0, 2), (100.0, 10), (0.0, 1)])
+def test_config_validation_control_period_multiple_of_dt_accepted(rate, steps):
+    loaded = config.from_toml(f"[sim]\ndt = 0.001\ncontrol_rate = {rate}\n")
+    assert loaded.steps_per_sample == steps
+
+
+def test_config_validation_duration_shorter_than_dt_rejected():
+    with pytest.raises(ConfigError, match="scenario.duration"):
+        config.from_toml("[scenario]\nduration = 0.0005\n[sim]\ndt = 0.001\n")
+
+
+def test_config_validation_integer_accepted_where_real_expected():
+    assert config.from_toml("[robot]\nmass = 7\n").robot.mass == 7.0
+
+
+def test_config_validation_preset_fills_unset_keys():
+    loaded = config.from_toml('preset = "realistic"\n[robot]\nmass = 8.0\n')
+    assert loaded.robot.mass == 8.0
+    # spec section 6, realistic preset
+    assert loaded.robot.wheel_separation == pytest.approx(0.30)
+    assert loaded.robot.wheel_radius == pytest.approx(0.03)
+    assert loaded.motor.voltage_limit == pytest.approx(12.0)
