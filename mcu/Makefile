@@ -78,9 +78,12 @@ clean:
 # ---- Phase 2: generated controller --------------------------------------
 # GEN_DIR holds the generated float C (wmr_*.c/.h).
 GEN_DIR ?= ../generated/float
+# The typed float ASMC API: exactly the three files its header asks for.
+GEN_ASMC_OBJ := $(BUILD)/gen/wmr_asmc_controller.o $(BUILD)/gen/wmr_controller.o \
+                $(BUILD)/gen/wmr_asmc_step.o $(BUILD)/bench/step_typed.o
 BENCH_OBJ := $(BUILD)/bench/step_bench.o $(BUILD)/bench/step_handwritten.o \
              $(BUILD)/bench/handwritten/asmc_step.o $(BUILD)/bench/step_raw_casadi.o \
-             $(BUILD)/pil/replay_reader.o $(BUILD)/gen/wmr_asmc_step.o
+             $(BUILD)/pil/replay_reader.o $(GEN_ASMC_OBJ)
 
 $(BUILD)/bench/%.o $(BUILD)/pil/%.o: CFLAGS += -Ipil -Ibench -I$(GEN_DIR)
 $(BUILD)/bench/%.o: bench/%.c
@@ -100,6 +103,6 @@ $(BUILD)/step_bench.elf: $(BENCH_OBJ) $(CORE_OBJ) mcu.ld
 
 PIL_OBJ := $(BUILD)/pil/replay_main.o $(BUILD)/pil/replay_reader.o \
            $(BUILD)/bench/step_handwritten.o $(BUILD)/bench/handwritten/asmc_step.o \
-           $(BUILD)/bench/step_raw_casadi.o $(BUILD)/gen/wmr_asmc_step.o
+           $(BUILD)/bench/step_raw_casadi.o $(GEN_ASMC_OBJ)
 $(BUILD)/pil_replay.elf: $(PIL_OBJ) $(CORE_OBJ) mcu.ld
 	$(CC) $(LDFLAGS) -Wl,-Map=$(BUILD)/pil_replay.map -o $@ $(filter %.o,$^) $(LDLIBS)

@@ -3,7 +3,7 @@
 #include "step_under_test.h"
 #include "wmr_asmc_step.h"
 
-void step_generated(void *arg)
+void step_raw(void *arg)
 {
     const step_call_t *c = arg;
     replay_output_t *o = c->output;

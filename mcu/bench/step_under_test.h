@@ -12,7 +12,12 @@ typedef struct {
 } step_call_t;
 
 /* Signature of cycles_fn_t: arg is a step_call_t. */
-void step_handwritten(void *call);
-void step_generated(void *call);
+void step_handwritten(void *call); /* bench/handwritten, no guard */
+void step_generated(void *call);   /* typed API wmr_asmc_controller_step, guard included */
+void step_raw(void *call);         /* CasADi wmr_asmc_step itself, no guard */
+/* step_generated without the copy into replay_output_t: what the bench
+ * times. step_typed_prepare must have run (init with these parameters). */
+void step_typed_core(void *call);
+void step_typed_prepare(const float *parameters, const float gamma0[2]);
 
 #endif

@@ -1,0 +1,129 @@
+"""Processor-in-the-loop: the generated float controller (typed API) on the
+Cortex-M4F under QEMU, against the double model on the host.
+
+Replay: the controller inputs of a closed-loop "eight" run (60 001 samples
+at 1 kHz, recorded from sim.simulate) go to the firmware through
+semihosting; it runs wmr_asmc_controller_step on each (recorded state forced
+in, so every sample sees the host's exact inputs, rounded to float) and
+writes what it computed back."""
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from model.config import scenario
+
+from test_mcu_toolchain import BUILD, MCU, kv, run_fw
+
+sys.path.insert(0, str(MCU / "pil"))
+import replay_io  # noqa: E402
+
+TORQUE_REL_TOL = 1e-4  # of the run's torque scale, max |tau| of the double run
+
+
+@pytest.fixture(scope="module", autouse=True)
+def firmware():
+    proc = subprocess.run(["make", "-C", str(MCU), "-s", "build/pil_replay.elf",
+                           "build/step_bench.elf"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def eight(preset):
+    return scenario("eight", controller="asmc", preset=preset).with_values(
+        sim={"control_rate": 1000.0})
+
+
+@pytest.fixture(scope="module", params=["paper", "realistic"])
+def recorded(request, tmp_path_factory):
+    config = eight(request.param)
+    inputs = replay_io.record_inputs(config)
+    path = tmp_path_factory.mktemp("replay") / f"eight_{request.param}.bin"
+    replay_io.write_inputs(path, config.controller_vector(), inputs)
+    return config, inputs, path
+
+
+def replay(path, tmp_path, *extra):
+    out = tmp_path / "out.bin"
+    status, text = run_fw("pil_replay", str(path), str(out), *extra, timeout_s=60)
+    assert status == 0, text
+    return replay_io.read_outputs(out), text
+
+
+def test_replay_eight_float_torque_matches_double_model(recorded, tmp_path):
+    config, inputs, path = recorded
+    assert len(inputs) >= 10_000
+    got, text = replay(path, tmp_path)
+    want = replay_io.host_step_outputs("asmc", inputs, config.controller_vector())
+    assert len(got) == len(inputs) and kv(text, "faults") == "0"
+    assert np.all(got["status"] == 0)
+    scale = np.abs(want["torque"]).max()
+    error = np.abs(got["torque"] - want["torque"]).max()
+    assert error <= TORQUE_REL_TOL * scale, (error, scale)
+    volt_scale = np.abs(want["voltage"]).max()
+    assert np.abs(got["voltage"] - want["voltage"]).max() <= TORQUE_REL_TOL * volt_scale
+    # Saturation decisions may only differ where the double is at the limit.
+    differ = got["saturated"] != want["saturated"].ravel()
+    assert differ.sum() <= 3
+
+
+def test_replay_recording_reproduces_the_simulation(recorded):
+    # The rebuilt inputs drive the double step to the CSV's own torques, so
+    # the replay compares against the run that was actually simulated.
+    config, inputs, _ = recorded
+    from sim.simulate import simulate
+    table = simulate(config).table
+    want = replay_io.host_step_outputs("asmc", inputs, config.controller_vector())
+    assert np.allclose(want["torque"][:, 0], table["tau_r"], rtol=1e-9, atol=1e-9)
+    assert np.allclose(want["voltage"][:, 1], table["volt_l"], rtol=1e-9, atol=1e-9)
+
+
+def test_replay_nan_input_gives_fault_status_and_zero_voltage(tmp_path):
+    config = eight("realistic")
+    inputs = replay_io.record_inputs(config)[:2000].copy()
+    bad = {100: (3, np.nan), 200: (0, np.nan), 300: (8, np.inf), 400: (12, np.nan)}
+    for row, (column, value) in bad.items():  # velocity v, pose x, reference v_r, state
+        inputs[row, column] = value
+    path = tmp_path / "nan.bin"
+    replay_io.write_inputs(path, config.controller_vector(), inputs)
+    got, text = replay(path, tmp_path)
+    assert kv(text, "faults") == str(len(bad))
+    rows = np.array(sorted(bad))
+    assert np.all(got["status"][rows] == 1)  # WMR_STATUS_NOT_FINITE
+    assert np.all(got["voltage"][rows] == 0) and np.all(got["torque"][rows] == 0)
+    assert np.all(np.isfinite(got["voltage"]))
+    ok = np.setdiff1d(np.arange(len(inputs)), rows)
+    assert np.all(got["status"][ok] == 0)
+    assert np.any(np.abs(got["voltage"][rows + 1]) > 0)  # recovers on the next sample
+
+
+def test_replay_handwritten_step_agrees_with_generated(recorded, tmp_path):
+    _, _, path = recorded
+    generated, _ = replay(path, tmp_path)
+    handwritten, _ = replay(path, tmp_path, "handwritten")
+    scale = np.abs(generated["torque"]).max()
+    assert np.abs(handwritten["torque"] - generated["torque"]).max() <= TORQUE_REL_TOL * scale
+
+
+def bench(path, stride=60):
+    status, text = run_fw("step_bench", str(path), str(stride), timeout_s=60)
+    assert status == 0, text
+    mean = {}
+    for name in ("typed", "raw", "handwritten"):
+        line = next(l for l in text.splitlines() if l.startswith(f"{name}_insn_mean="))
+        mean[name] = int(line.split()[0].split("=")[1])
+    return mean, text
+
+
+def test_bench_instruction_counts_are_deterministic(recorded):
+    _, _, path = recorded
+    assert bench(path, stride=600)[1] == bench(path, stride=600)[1]
+
+
+def test_bench_typed_asmc_step_meets_instruction_budget(recorded):
+    # Project target: <= 1200 instructions per ASMC step and <= 1.1x the
+    # hand-written float step (same work, no guard in the hand-written one).
+    _, _, path = recorded
+    mean, text = bench(path)
+    assert mean["typed"] <= 1200, text
+    assert mean["typed"] <= 1.1 * mean["handwritten"], text
