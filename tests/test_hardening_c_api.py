@@ -1,0 +1,176 @@
+"""Hardening of the typed C API: NaN, Inf and huge values in every input element.
+
+The C harness fuzz/api_harness.c runs one init + step of the generated typed
+API per line; its answers are compared with the Python guard sim/safe_step.py
+(an independent implementation of the same fault semantics) on the same inputs.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from model import config, names, reference
+from sim.safe_step import INPUT_NAMES, SafeStep, Status
+
+REPOSITORY = Path(__file__).resolve().parent.parent
+GENERATED = REPOSITORY / "generated"
+SOURCES = ["wmr_asmc_controller.c", "wmr_smc_controller.c", "wmr_controller.c",
+           "wmr_asmc_step.c", "wmr_smc_step.c"]
+KINDS = {"smc": 0, "asmc": 1}
+SIZES = {"pose": 3, "velocity": 2, "reference": 7, "state": 4,
+         "parameters": len(names.CONTROLLER_PARAMETERS)}
+ELEMENTS = {"pose": names.POSE, "velocity": names.VELOCITY, "reference": names.REFERENCE,
+            "state": names.CONTROLLER_STATE, "parameters": names.CONTROLLER_PARAMETERS}
+#: Huge but finite in each precision (1e300 is +Inf once it is a float).
+HUGE = {"double": 1e300, "float": 1e30}
+
+
+def build(precision: str, out: Path, sanitize: bool = False) -> Path:
+    compiler = "clang" if sanitize else "gcc"
+    flags = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O1" if sanitize else "-O2",
+             f"-DWMR_REAL={precision}", f"-I{GENERATED / precision}"]
+    if sanitize:
+        flags += ["-g", "-fsanitize=address,undefined", "-fno-sanitize-recover=all"]
+    binary = out / f"harness_{precision}{'_san' if sanitize else ''}"
+    subprocess.run([compiler, *flags, str(REPOSITORY / "fuzz" / "api_harness.c"),
+                    *[str(GENERATED / precision / s) for s in SOURCES], "-lm", "-o", str(binary)],
+                   check=True)
+    return binary
+
+
+@pytest.fixture(scope="module")
+def harnesses(tmp_path_factory):
+    out = tmp_path_factory.mktemp("c_api")
+    return {"double": build("double", out), "float": build("float", out),
+            "double_san": build("double", out, sanitize=True)}
+
+
+def nominal() -> dict[str, np.ndarray]:
+    cfg = config.scenario("eight", preset="realistic")
+    return {
+        "pose": np.array([-5.0, -1.0, 0.1]),
+        "velocity": np.array([0.2, -0.1]),
+        "reference": np.array(reference.eight()(0.5)).ravel(),
+        "state": np.array([0.01, -0.02, 3.0, 4.0]),
+        "parameters": np.array(cfg.controller_vector()),
+    }
+
+
+def line(kind: str, inputs: dict, init_parameters=None, init_gamma=(3.0, 4.0)) -> str:
+    init_parameters = nominal()["parameters"] if init_parameters is None else init_parameters
+    values = [*init_parameters, *init_gamma, *inputs["pose"], *inputs["velocity"],
+              *inputs["reference"], *inputs["state"], *inputs["parameters"]]
+    return " ".join([str(KINDS[kind])] + [float(v).hex() if np.isfinite(v) else repr(float(v))
+                                          for v in values])
+
+
+def run(binary: Path, lines: list[str]) -> list[dict]:
+    done = subprocess.run([str(binary)], input="\n".join(lines) + "\n", capture_output=True,
+                          text=True, check=True)
+    assert done.stderr == ""
+    parsed = []
+    for text in done.stdout.splitlines():
+        words = text.split()
+        reals = [float.fromhex(w) if "x" in w else float(w) for w in words[2:15]]
+        parsed.append({
+            "init_status": int(words[0]), "status": int(words[1]),
+            "torque": np.array(reals[0:2]), "voltage": np.array(reals[2:4]),
+            "surface": np.array(reals[4:6]), "velocity_error": np.array(reals[6:8]),
+            "tracking_error": np.array(reals[8:11]), "saturated": int(words[13]),
+            "state_after": np.array([float.fromhex(w) if "x" in w else float(w)
+                                     for w in words[14:18]]),
+            "state_unchanged": int(words[18]),
+        })
+    assert len(parsed) == len(lines)
+    return parsed
+
+
+def poisoned_cases(huge: float):
+    """Every (kind, input, element, value) with one bad element and the rest nominal."""
+    cases = []
+    for kind in KINDS:
+        for label in INPUT_NAMES:
+            for index in range(SIZES[label]):
+                for bad in (np.nan, np.inf, -np.inf, huge, -huge):
+                    inputs = {k: v.copy() for k, v in nominal().items()}
+                    inputs[label][index] = bad
+                    cases.append((kind, label, index, bad, inputs))
+    return cases
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_hardening_c_api_every_input_element_faults_like_python(harnesses, precision):
+    cases = poisoned_cases(HUGE[precision])
+    results = run(harnesses[precision], [line(kind, inputs) for kind, _, _, _, inputs in cases])
+    steps = {kind: SafeStep(kind) for kind in KINDS}
+    for (kind, label, index, bad, inputs), c in zip(cases, results):
+        where = (precision, kind, label, ELEMENTS[label][index], bad)
+        python = steps[kind](*(inputs[n] for n in INPUT_NAMES))
+        assert c["init_status"] == Status.OK, where
+        assert c["status"] == python.status != Status.OK, where
+        for name in ("torque", "voltage", "surface", "velocity_error", "tracking_error"):
+            assert np.array_equal(c[name], np.zeros_like(c[name])), (where, name)
+        assert c["saturated"] == 0, where
+        assert c["state_unchanged"] == 1, where
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_hardening_c_api_bad_init_parameters_refuse_every_step(harnesses, precision):
+    lines, expected = [], []
+    for kind in KINDS:
+        for index, name in enumerate(names.CONTROLLER_PARAMETERS):
+            for bad in (np.nan, np.inf, -HUGE[precision], -1.0):
+                parameters = nominal()["parameters"].copy()
+                parameters[index] = bad
+                lines.append(line(kind, nominal(), init_parameters=parameters))
+                expected.append((kind, name, bad))
+        for bad in (np.nan, -np.inf, HUGE[precision]):   # Gamma_hat(0) is ASMC's only
+            lines.append(line("asmc", nominal(), init_gamma=(bad, 1.0)))
+            expected.append(("asmc", "gamma0", bad))
+    for where, c in zip(expected, run(harnesses[precision], lines)):
+        assert c["init_status"] in (Status.NOT_FINITE, Status.OUT_OF_RANGE), where
+        assert c["status"] == 4, where                   # WMR_STATUS_BAD_ARGUMENT
+        assert np.array_equal(c["voltage"], [0.0, 0.0]), where
+        assert np.array_equal(c["torque"], [0.0, 0.0]), where
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_hardening_c_api_valid_step_matches_python(harnesses, precision):
+    tolerance = {"double": 1e-12, "float": 1e-5}[precision]
+    rng = np.random.default_rng(5)
+    cases = []
+    for kind in KINDS:
+        for _ in range(20):
+            inputs = nominal()
+            inputs["pose"] = inputs["pose"] + rng.normal(0, 0.3, 3)
+            inputs["velocity"] = rng.normal(0, 0.3, 2)
+            inputs["state"] = np.array([*rng.normal(0, 0.05, 2), *rng.uniform(0, 20, 2)])
+            cases.append((kind, inputs))
+    steps = {kind: SafeStep(kind) for kind in KINDS}
+    for (kind, inputs), c in zip(cases, run(harnesses[precision],
+                                            [line(k, i) for k, i in cases])):
+        python = steps[kind](*(inputs[n] for n in INPUT_NAMES))
+        assert c["status"] == python.status == Status.OK
+        for name in ("torque", "voltage", "surface", "velocity_error", "tracking_error"):
+            scale = max(1.0, np.abs(python.outputs[name]).max())
+            assert np.abs(c[name] - python.outputs[name]).max() <= tolerance * scale, name
+        scale = max(1.0, np.abs(python.next_state).max())
+        assert np.abs(c["state_after"] - python.next_state).max() <= tolerance * scale
+
+
+def test_hardening_c_api_sanitized_build_agrees_and_stays_clean(harnesses):
+    assert shutil.which("clang")
+    cases = poisoned_cases(HUGE["double"])[::7] + [("asmc", "", 0, 0.0, nominal())]
+    lines = [line(kind, inputs) for kind, _, _, _, inputs in cases]
+    # run() asserts an empty stderr: ASan/UBSan would print there and exit non-zero.
+    assert run(harnesses["double_san"], lines).__len__() == len(lines)
+    plain = subprocess.run([str(harnesses["double"])], input="\n".join(lines) + "\n",
+                           capture_output=True, text=True, check=True).stdout
+    sanitized = subprocess.run([str(harnesses["double_san"])], input="\n".join(lines) + "\n",
+                               capture_output=True, text=True, check=True).stdout
+    assert plain == sanitized
