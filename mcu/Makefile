@@ -85,7 +85,7 @@ BENCH_OBJ := $(BUILD)/bench/step_bench.o $(BUILD)/bench/step_handwritten.o \
              $(BUILD)/bench/handwritten/asmc_step.o $(BUILD)/bench/step_raw_casadi.o \
              $(BUILD)/pil/replay_reader.o $(GEN_ASMC_OBJ)
 
-$(BUILD)/bench/%.o $(BUILD)/pil/%.o: CFLAGS += -Ipil -Ibench -I$(GEN_DIR)
+$(BUILD)/bench/%.o $(BUILD)/pil/%.o: CFLAGS += -Ipil -Ibench -I$(GEN_DIR) -I$(GEN_DIR)/..
 $(BUILD)/bench/%.o: bench/%.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
@@ -106,3 +106,16 @@ PIL_OBJ := $(BUILD)/pil/replay_main.o $(BUILD)/pil/replay_reader.o \
            $(BUILD)/bench/step_raw_casadi.o $(GEN_ASMC_OBJ)
 $(BUILD)/pil_replay.elf: $(PIL_OBJ) $(CORE_OBJ) mcu.ld
 	$(CC) $(LDFLAGS) -Wl,-Map=$(BUILD)/pil_replay.map -o $@ $(filter %.o,$^) $(LDLIBS)
+
+$(BUILD)/control_task.o: CFLAGS += -I$(GEN_DIR)
+$(BUILD)/pil/%.o: CFLAGS += -I.
+CLOSED_OBJ := $(BUILD)/pil/closed_loop_main.o $(BUILD)/pil/plant_world.o $(BUILD)/control_task.o \
+              $(BUILD)/gen/wmr_asmc_controller.o $(BUILD)/gen/wmr_controller.o \
+              $(BUILD)/gen/wmr_asmc_step.o $(BUILD)/gen/wmr_plant_rk4.o \
+              $(BUILD)/gen/wmr_reference_eight.o $(BUILD)/gen/wmr_reference_line.o
+$(BUILD)/pil_closed_loop.elf: $(CLOSED_OBJ) $(CORE_OBJ) mcu.ld
+	$(CC) $(LDFLAGS) -Wl,-Map=$(BUILD)/pil_closed_loop.map -o $@ $(filter %.o,$^) $(LDLIBS)
+
+PIL_ELFS := $(BUILD)/pil_replay.elf $(BUILD)/step_bench.elf $(BUILD)/pil_closed_loop.elf
+.PHONY: pil
+pil: $(PIL_ELFS)

@@ -127,3 +127,39 @@ def test_bench_typed_asmc_step_meets_instruction_budget(recorded):
     mean, text = bench(path)
     assert mean["typed"] <= 1200, text
     assert mean["typed"] <= 1.1 * mean["handwritten"], text
+
+
+import closed_loop_io  # noqa: E402
+
+
+@pytest.mark.parametrize("trajectory", ["line", "eight"])
+@pytest.mark.parametrize("preset", ["paper", "realistic"])
+def test_closed_loop_on_target_matches_host_double_simulation(trajectory, preset, tmp_path):
+    # The whole loop on the M4F: HAL tick, control task, typed float ASMC,
+    # generated float plant RK4. Compared with sim.simulate in double.
+    from sim.metrics import tracking_metrics
+    from sim.simulate import simulate
+
+    proc = subprocess.run(["make", "-C", str(MCU), "-s", "build/pil_closed_loop.elf"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    config = scenario(trajectory, controller="asmc", preset=preset).with_values(
+        sim={"control_rate": 1000.0})
+    samples = closed_loop_io.write_config(tmp_path / "cfg.bin", config)
+    status, text = run_fw("pil_closed_loop", str(tmp_path / "cfg.bin"), str(tmp_path / "log.bin"),
+                          timeout_s=60)
+    assert status == 0, text
+    assert kv(text, "samples") == str(samples)
+    assert kv(text, "faults") == "0" and kv(text, "overruns") == "0"
+
+    host = simulate(config).table
+    want = tracking_metrics(host)
+    for name in ("x_e", "y_e", "theta_e", "mse", "chatter"):
+        assert float(kv(text, f"metric_{name}")) == pytest.approx(want[name], rel=1e-3), name
+    assert abs(float(kv(text, "metric_final_error")) - want["final_error"]) \
+        <= 0.02 * want["final_error"] + 1e-5
+
+    log = closed_loop_io.read_log(tmp_path / "log.bin")
+    assert len(log) == samples
+    pose = np.column_stack([host["x"], host["y"], host["theta"]])
+    assert np.abs(log["pose"] - pose).max() < 1e-3  # float and double loops stay together

@@ -1,0 +1,33 @@
+"""Host side of the closed-loop PIL (closed_loop_format.h)."""
+from __future__ import annotations
+
+import struct
+from pathlib import Path
+
+import numpy as np
+
+MAGIC = 0x434D4D57  # "WMMC"
+VERSION = 1
+TRAJECTORY = {"line": 0, "eight": 1}
+ROW_DTYPE = np.dtype([
+    ("t", "<f4"), ("pose", "<f4", 3), ("velocity", "<f4", 2), ("tracking_error", "<f4", 3),
+    ("torque", "<f4", 2), ("voltage", "<f4", 2), ("gamma", "<f4", 2), ("status", "<f4"),
+])
+
+
+def write_config(path: Path, config) -> int:
+    """Write the firmware's scenario; returns the number of samples it will run."""
+    samples = int(round(config.scenario.duration / config.sample_period)) + 1
+    controller = config.controller_vector()
+    plant = config.plant_vector()
+    assert len(controller) == 24 and len(plant) == 12
+    gamma0 = config.initial_controller_state()[2:4]
+    header = struct.pack("<5I", MAGIC, VERSION, TRAJECTORY[config.scenario.trajectory],
+                         config.steps_per_sample, samples)
+    floats = [config.sim.dt, *config.scenario.q0, *gamma0, *controller, *plant]
+    Path(path).write_bytes(header + struct.pack(f"<{len(floats)}f", *floats))
+    return samples
+
+
+def read_log(path: Path) -> np.ndarray:
+    return np.fromfile(path, dtype=ROW_DTYPE)
