@@ -1,0 +1,34 @@
+# Thin C simulator: generated/double/ plus main.c, nothing else.
+#   make                 build/wmr_sim (-O2)
+#   make SANITIZE=1      build-sanitize/wmr_sim (ASan + UBSan)
+GENERATED := ../../generated
+CC ?= cc
+OPTIMIZE ?= -O2
+WARNINGS := -std=c99 -Wall -Wextra -Werror -pedantic
+ifeq ($(SANITIZE),1)
+BUILD := build-sanitize
+OPTIMIZE := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+else
+BUILD := build
+endif
+# The raw CasADi Functions only (the typed controller API is not needed here).
+SOURCES := $(filter-out %_controller.c,$(wildcard $(GENERATED)/double/wmr_*.c))
+OBJECTS := $(patsubst $(GENERATED)/double/%.c,$(BUILD)/%.o,$(SOURCES)) $(BUILD)/main.o
+
+.PHONY: all clean
+all: $(BUILD)/wmr_sim
+
+$(BUILD)/wmr_sim: $(OBJECTS)
+	$(CC) $(OPTIMIZE) -o $@ $^ -lm
+
+$(BUILD)/%.o: $(GENERATED)/double/%.c $(GENERATED)/double/%.h | $(BUILD)
+	$(CC) $(WARNINGS) $(OPTIMIZE) -c $< -o $@
+
+$(BUILD)/main.o: main.c $(wildcard $(GENERATED)/double/*.h) $(GENERATED)/wmr_dimensions.h | $(BUILD)
+	$(CC) $(WARNINGS) $(OPTIMIZE) -I$(GENERATED) -I$(GENERATED)/double -c $< -o $@
+
+$(BUILD):
+	mkdir -p $@
+
+clean:
+	rm -rf build build-sanitize

@@ -1,0 +1,143 @@
+"""Run a :class:`model.parameters.Config` through the thin C simulator (sim/c/).
+
+Python stays the one validator of configurations: this module flattens a
+validated Config into the C simulator's input file (the two parameter
+vectors, the initial state, trajectory, controller, dt, steps per sample and
+sample count, exactly as :func:`sim.simulate.simulate` uses them), builds the
+simulator with ``make`` (incremental, so cached) and reads its table back.
+
+>>> from model import config
+>>> run = simulate(config.scenario("line"))          # doctest: +SKIP
+>>> run.data.shape                                   # doctest: +SKIP
+(20001, 24)
+"""
+
+from __future__ import annotations
+
+import fcntl
+import json
+import os
+import subprocess
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from model import names
+from model.parameters import Config, ConfigError
+from sim.simulate import Run
+
+__all__ = ["SOURCE", "build", "input_text", "simulate", "metrics", "write_csv", "NOISE_CHANNELS"]
+
+#: The simulator's sources and Makefile.
+SOURCE = Path(__file__).resolve().parent / "c"
+#: Noise standard deviations are given per plant state entry (x, y, theta, v, w).
+NOISE_CHANNELS = list(names.PLANT_STATE)
+
+
+def build(sanitize: bool = False) -> Path:
+    """Build (or reuse) the simulator; returns the executable's path."""
+    folder = "build-sanitize" if sanitize else "build"
+    (SOURCE / folder).mkdir(exist_ok=True)
+    # One make at a time: concurrent test processes share the build folder.
+    with open(SOURCE / folder / ".lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        command = ["make", "-s", "-C", str(SOURCE)] + (["SANITIZE=1"] if sanitize else [])
+        done = subprocess.run(command, capture_output=True, text=True)
+        if done.returncode != 0:
+            raise RuntimeError(f"building the C simulator failed:\n{done.stdout}{done.stderr}")
+    return SOURCE / folder / "wmr_sim"
+
+
+def _numbers(values) -> str:
+    return " ".join(repr(float(v)) for v in values)
+
+
+def input_text(config: Config, noise_std=None, noise_seed: int = 0) -> str:
+    """The simulator's input file for ``config`` (see sim/c/main.c read_input).
+
+    Parameters
+    ----------
+    noise_std : sequence of 5 floats, optional
+        Standard deviation of additive Gaussian noise on the measured
+        x, y [m], theta [rad], v [m/s], w [rad/s]; sampled mode only.
+    noise_seed : int
+        Seed of the simulator's splitmix64 generator.
+    """
+    trajectory = config.scenario.trajectory
+    if trajectory not in ("line", "eight"):
+        raise ConfigError(f"scenario.trajectory = {trajectory!r}: the C simulator has only "
+                          "the generated references \"line\" and \"eight\"")
+    noise = [0.0] * len(NOISE_CHANNELS) if noise_std is None else [float(v) for v in noise_std]
+    if len(noise) != len(NOISE_CHANNELS) or not all(np.isfinite(noise)) or min(noise) < 0:
+        raise ValueError(f"noise_std = {noise_std!r}: must be {len(NOISE_CHANNELS)} finite "
+                         f"numbers >= 0 ({', '.join(NOISE_CHANNELS)})")
+    sampled = config.sim.control_rate > 0
+    if any(noise) and not sampled:
+        raise ConfigError("sim.control_rate = 0: sensor noise needs the sampled mode "
+                          "(control_rate > 0)")
+    if not 0 <= int(noise_seed) < 2**64:
+        raise ValueError(f"noise_seed = {noise_seed!r}: must be in [0, 2^64)")
+    samples = int(round(config.scenario.duration / config.sample_period)) + 1
+    initial = (list(config.scenario.q0) + [0.0, 0.0] + config.initial_controller_state())
+    lines = [
+        f"controller {config.scenario.controller}",
+        f"trajectory {trajectory}",
+        f"mode {'sampled' if sampled else 'continuous'}",
+        f"dt {config.sim.dt!r}",
+        f"steps_per_sample {config.steps_per_sample}",
+        f"samples {samples}",
+        f"controller_parameters {_numbers(config.controller_vector())}",
+        f"plant_parameters {_numbers(config.plant_vector())}",
+        f"initial_state {_numbers(initial)}",
+        f"noise_seed {int(noise_seed)}",
+        f"noise_std {_numbers(noise)}",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def _run(config: Config, extra: list[str], folder: Path, noise_std, noise_seed,
+         sanitize: bool) -> subprocess.CompletedProcess:
+    executable = build(sanitize)
+    path = folder / "input.txt"
+    path.write_text(input_text(config, noise_std, noise_seed))
+    done = subprocess.run([str(executable), str(path), *extra], capture_output=True, text=True)
+    if done.returncode != 0:
+        raise RuntimeError(f"C simulator failed ({done.returncode}): {done.stderr.strip()}")
+    return done
+
+
+def simulate(config: Config, noise_std=None, noise_seed: int = 0,
+             sanitize: bool = False) -> Run:
+    """Simulate ``config`` in C; the same :class:`sim.simulate.Run` as the Python rollout."""
+    with tempfile.TemporaryDirectory() as name:
+        folder = Path(name)
+        _run(config, ["--binary", str(folder / "table.bin"), "--final", str(folder / "final.txt")],
+             folder, noise_std, noise_seed, sanitize)
+        data = np.fromfile(folder / "table.bin", dtype=np.float64).reshape(-1, len(names.CSV_COLUMNS))
+        final = np.loadtxt(folder / "final.txt")
+    size = len(names.PLANT_STATE)
+    return Run(config=config, data=data, final_plant_state=final[:size],
+               final_controller_state=final[size:])
+
+
+def metrics(config: Config, noise_std=None, noise_seed: int = 0) -> dict[str, float]:
+    """The metrics of :func:`sim.metrics.tracking_metrics`, computed in C (no table)."""
+    with tempfile.TemporaryDirectory() as name:
+        done = _run(config, ["--metrics-only"], Path(name), noise_std, noise_seed, False)
+    return json.loads(done.stdout)
+
+
+def write_csv(config: Config, path: str | os.PathLike, noise_std=None, noise_seed: int = 0) -> None:
+    """Write the simulator's CSV for ``config`` to ``path`` (atomically)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(handle)
+    try:
+        with tempfile.TemporaryDirectory() as name:
+            _run(config, ["--csv", temporary], Path(name), noise_std, noise_seed, False)
+        os.replace(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
