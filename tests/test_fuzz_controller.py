@@ -1,0 +1,57 @@
+"""libFuzzer (clang, ASan + UBSan) on the typed controller API, for a bounded time.
+
+The long run is bench/fuzz_long.sh.  A planted false property proves the
+fuzzer reaches the control law (not only the input guard) within the budget.
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+from pathlib import Path
+
+import pytest
+
+REPOSITORY = Path(__file__).resolve().parent.parent
+#: Seconds of fuzzing per precision in the test suite.
+BUDGET = 5
+
+
+def build(out: Path, *flags: str) -> dict[str, Path]:
+    subprocess.run(["bash", str(REPOSITORY / "fuzz" / "build.sh"), str(out), *flags],
+                   check=True, capture_output=True, text=True)
+    return {p: out / f"fuzz_controller_{p}" for p in ("double", "float")}
+
+
+def fuzz(binary: Path, work: Path, seconds: int) -> subprocess.CompletedProcess:
+    corpus = work / "corpus"
+    corpus.mkdir(parents=True, exist_ok=True)
+    return subprocess.run([str(binary), f"-max_total_time={seconds}", "-seed=1",
+                           f"-artifact_prefix={work}/", str(corpus)],
+                          capture_output=True, text=True, timeout=seconds + 60)
+
+
+@pytest.fixture(scope="module")
+def binaries(tmp_path_factory):
+    return build(tmp_path_factory.mktemp("fuzz_build"))
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_fuzz_controller_api_contract_holds(binaries, precision, tmp_path):
+    done = fuzz(binaries[precision], tmp_path, BUDGET)
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert not list(tmp_path.glob("crash-*"))
+    runs = int(re.search(r"Done (\d+) runs", done.stderr).group(1))
+    assert runs > 10000, done.stderr[-2000:]
+
+
+def test_fuzz_controller_finds_a_planted_false_property(binaries, tmp_path):
+    planted = build(tmp_path / "planted", "-DWMR_FUZZ_PLANTED_FALSE_PROPERTY")
+    done = fuzz(planted["double"], tmp_path, 20)
+    assert done.returncode != 0
+    crashes = list(tmp_path.glob("crash-*"))
+    assert len(crashes) == 1
+    # The input that breaks the planted property satisfies the real contract.
+    replay = subprocess.run([str(binaries["double"]), str(crashes[0])],
+                            capture_output=True, text=True, timeout=60)
+    assert replay.returncode == 0, replay.stderr[-2000:]
