@@ -22,12 +22,16 @@ for elf in "$@"; do
     case $name in
         pi_demo) indirect="--indirect plant_sense --indirect plant_advance" ;;
         cycles_test) indirect="--indirect nops_1000 --indirect loop_500 --indirect empty_call" ;;
+        pil_closed_loop) indirect="--indirect sense --indirect advance" ;;
+        pil_replay | step_bench) indirect="--indirect step_generated --indirect step_handwritten --indirect step_raw --indirect step_typed_core --indirect empty_call" ;;
         *) indirect=$(sed -n 's/^indirect: *//p' "$BUILD/$name.indirect" 2>/dev/null | sed 's/\([^ ]*\)/--indirect \1/g') ;;
     esac
     ci=$(sed -n 's/^LOAD \(.*\.o\)$/\1/p' "$BUILD/$name.map" | sed 's/\.o$/.ci/')
     # shellcheck disable=SC2086
     python3 ./stack_graph.py --root reset_c --isr SysTick_Handler --isr HardFault_Handler $indirect $ci
 
+    # Firmware that needs input files reports its stack only on a real run
+    # (mcu_report.py does those); here it runs with no arguments.
     out=$(./run.sh "$elf" 2>&1)
     rc=$?
     painted=$(printf '%s\n' "$out" | sed -n 's/^stack_used_bytes=//p' | tail -1)

@@ -46,7 +46,7 @@ int app_main(int argc, char *argv[])
         return 64;
     }
     const uint32_t stride = argc > 2 ? (uint32_t)atoi(argv[2]) : 1u;
-    tally_t gen = {0u, 0u, UINT32_MAX}, raw = {0u, 0u, UINT32_MAX}, hw = {0u, 0u, UINT32_MAX};
+    tally_t gen = {0u, 0u, UINT32_MAX}, raw = {0u, 0u, UINT32_MAX}, guard = {0u, 0u, UINT32_MAX}, hw = {0u, 0u, UINT32_MAX};
     uint32_t measured = 0u;
     replay_output_t out;
     const replay_input_t *in;
@@ -59,12 +59,14 @@ int app_main(int argc, char *argv[])
         const uint32_t g = cycles_measure_milli(step_typed_core, &call, REPS);
         const uint32_t r = cycles_measure_milli(step_raw, &call, REPS);
         const uint32_t h = cycles_measure_milli(step_handwritten, &call, REPS);
-        if (g == UINT32_MAX || r == UINT32_MAX || h == UINT32_MAX) {
+        const uint32_t q = cycles_measure_milli(step_guard_only, &call, REPS);
+        if (g == UINT32_MAX || r == UINT32_MAX || h == UINT32_MAX || q == UINT32_MAX) {
             print_str("measurement wrapped\n");
             return 1;
         }
         tally_add(&gen, g);
         tally_add(&raw, r);
+        tally_add(&guard, q);
         tally_add(&hw, h);
         measured++;
     }
@@ -77,6 +79,7 @@ int app_main(int argc, char *argv[])
     tally_print("typed", &gen, measured);
     tally_print("raw", &raw, measured);
     tally_print("handwritten", &hw, measured);
+    tally_print("guard", &guard, measured);
     /* Mean ratios in per mille, the figures the <= 1.1x target is about. */
     print_kv_u32("typed_vs_handwritten_permille", (uint32_t)(gen.sum_milli * 1000u / hw.sum_milli));
     print_kv_u32("raw_vs_handwritten_permille", (uint32_t)(raw.sum_milli * 1000u / hw.sum_milli));

@@ -25,6 +25,15 @@ void step_typed_core(void *arg)
                                         c->input->reference, &s_out);
 }
 
+/* The input guard alone (all 40 elements, parameters included, as the
+ * typed step runs it every sample), to show where the typed step's time goes. */
+void step_guard_only(void *arg)
+{
+    const step_call_t *c = arg;
+    s_status = wmr_controller_check_inputs(c->input->pose, c->input->velocity,
+                                           c->input->reference, c->input->state, c->parameters);
+}
+
 void step_typed_prepare(const float *parameters, const float gamma0[2])
 {
     if (s_parameters != parameters) {

@@ -18,6 +18,7 @@ void step_raw(void *call);         /* CasADi wmr_asmc_step itself, no guard */
 /* step_generated without the copy into replay_output_t: what the bench
  * times. step_typed_prepare must have run (init with these parameters). */
 void step_typed_core(void *call);
+void step_guard_only(void *call); /* wmr_controller_check_inputs alone */
 void step_typed_prepare(const float *parameters, const float gamma0[2]);
 
 #endif

@@ -1,0 +1,105 @@
+#!/usr/bin/env python3
+"""MCU figures of the generated float ASMC controller on the Cortex-M4F
+(QEMU mps2-an386, -icount shift=0: retired instructions, not cycles).
+
+Prints instructions per ASMC step (typed API, raw CasADi step, hand-written
+float step) on the inputs of recorded closed-loop "eight" runs, then flash,
+RAM and stack of the closed-loop firmware, and the controller's own code
+size. Run from the repository root: .venv/bin/python mcu/bench/mcu_report.py
+Exit status 1 if the budget (<= 1200 instructions, <= 1.1x hand-written) is
+missed, so it can gate CI."""
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+MCU = ROOT / "mcu"
+sys.path[:0] = [str(ROOT), str(MCU / "pil")]
+
+import closed_loop_io  # noqa: E402
+import replay_io  # noqa: E402
+from model.config import scenario  # noqa: E402
+
+BUDGET_INSN = 1200
+BUDGET_RATIO = 1.1
+
+
+def sh(*cmd, cwd=MCU):
+    proc = subprocess.run(list(cmd), cwd=cwd, capture_output=True, text=True)
+    if proc.returncode != 0:
+        sys.exit(f"{' '.join(cmd)} failed ({proc.returncode}):\n{proc.stdout}{proc.stderr}")
+    return proc.stdout
+
+
+def value(text, key):
+    return re.search(rf"^{key}=(\S+)", text, re.M).group(1)
+
+
+def symbol_bytes(elf, pattern):
+    total = 0
+    for line in sh("arm-none-eabi-nm", "-S", str(elf)).splitlines():
+        parts = line.split()
+        if len(parts) == 4 and parts[2] in "tTrR" and re.search(pattern, parts[3]):
+            total += int(parts[1], 16)
+    return total
+
+
+def main():
+    sh("make", "-s", "pil")
+    build = MCU / "build"
+    ok = True
+    with tempfile.TemporaryDirectory() as folder:
+        print("== instructions per ASMC step (mean, max over every 60th sample of a 60 s eight)")
+        for preset in ("paper", "realistic"):
+            config = scenario("eight", controller="asmc", preset=preset).with_values(
+                sim={"control_rate": 1000.0})
+            path = Path(folder) / f"{preset}.bin"
+            replay_io.write_inputs(path, config.controller_vector(), replay_io.record_inputs(config))
+            text = sh("./run.sh", str(build / "step_bench.elf"), str(path), "60")
+            means = {}
+            for name in ("typed", "raw", "handwritten", "guard"):
+                line = re.search(rf"^{name}_insn_mean=(\d+) max=(\d+) min=(\d+)", text, re.M)
+                means[name] = int(line.group(1))
+                print(f"  {preset:9s} {name:11s} mean {line.group(1):>5s}  max {line.group(2):>5s}"
+                      f"  min {line.group(3):>5s}")
+            ratio = means["typed"] / means["handwritten"]
+            print(f"  {preset:9s} typed / hand-written = {ratio:.2f}"
+                  f"   raw / hand-written = {means['raw'] / means['handwritten']:.2f}")
+            ok &= means["typed"] <= BUDGET_INSN and ratio <= BUDGET_RATIO
+
+        print("== closed-loop firmware (control task + typed ASMC + generated float plant), eight")
+        config = scenario("eight", controller="asmc", preset="realistic").with_values(
+            sim={"control_rate": 1000.0})
+        closed_loop_io.write_config(Path(folder) / "cfg.bin", config)
+        run = sh("./run.sh", str(build / "pil_closed_loop.elf"), str(Path(folder) / "cfg.bin"),
+                 str(Path(folder) / "log.bin"))
+    elf = build / "pil_closed_loop.elf"
+    size = {l.split()[0]: int(l.split()[1]) for l in sh("arm-none-eabi-size", "-A", str(elf)).splitlines()
+            if l.startswith(".")}
+    print(f"  flash {size['.text'] + size.get('.ARM.exidx', 0) + size['.data']} B"
+          f"   RAM {size['.data'] + size['.bss']} B static + {size['.stack']} B stack reserved, no heap")
+    print(f"  stack high-water (painted, full 60 s run) {value(run, 'stack_used_bytes')} B")
+    print(f"  worst sample, tick to actuation (quantised to 40) {value(run, 'worst_sample_insn_quantised')}"
+          f" instructions; overruns {value(run, 'overruns')}")
+    controller = symbol_bytes(elf, r"^wmr_(asmc|controller)")
+    libm = symbol_bytes(elf, r"^(sinf|cosf|atan2f|fmaxf|fminf|__ieee754_(rem_pio2f|atan2f)|__kernel_(sinf|cosf|rem_pio2f))$")
+    print(f"  controller code: generated step + typed API {controller} B, float libm it uses {libm} B")
+    static = sh("python3", "./stack_graph.py", "--root", "reset_c", "--isr", "SysTick_Handler",
+                "--isr", "HardFault_Handler", "--indirect", "sense", "--indirect", "advance",
+                *[str(p.with_suffix(".ci")) for p in map(Path, re.findall(
+                    r"^LOAD (\S+\.o)$", (build / "pil_closed_loop.map").read_text(), re.M))])
+    print("  " + static.replace("\n", "\n  ").rstrip())
+    nodouble = subprocess.run(["./check_no_double.sh", str(elf)], cwd=MCU, capture_output=True, text=True)
+    print("  " + nodouble.stdout.strip().splitlines()[0])
+    ok &= nodouble.returncode == 0
+    print(f"== budget (<= {BUDGET_INSN} instructions and <= {BUDGET_RATIO}x hand-written): "
+          + ("MET" if ok else "NOT MET"))
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
