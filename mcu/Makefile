@@ -119,3 +119,11 @@ $(BUILD)/pil_closed_loop.elf: $(CLOSED_OBJ) $(CORE_OBJ) mcu.ld
 PIL_ELFS := $(BUILD)/pil_replay.elf $(BUILD)/step_bench.elf $(BUILD)/pil_closed_loop.elf
 .PHONY: pil
 pil: $(PIL_ELFS)
+
+# The same control task, plant world and generated float C on x86 (hal_host.c).
+HOST_CLOSED_SRC := pil/closed_loop_main.c pil/plant_world.c control_task.c hal_host.c \
+                   hostio_stdio.c print.c \
+                   $(addprefix $(GEN_DIR)/,wmr_asmc_controller.c wmr_controller.c wmr_asmc_step.c \
+                     wmr_plant_rk4.c wmr_reference_eight.c wmr_reference_line.c)
+$(BUILD)/host/pil_closed_loop: $(HOST_CLOSED_SRC) | $(BUILD)/demo
+	$(HOSTCC) $(HOSTCFLAGS) -I$(GEN_DIR) -I$(GEN_DIR)/.. -Ipil -o $@ $(HOST_CLOSED_SRC) -lm

@@ -163,3 +163,22 @@ def test_closed_loop_on_target_matches_host_double_simulation(trajectory, preset
     assert len(log) == samples
     pose = np.column_stack([host["x"], host["y"], host["theta"]])
     assert np.abs(log["pose"] - pose).max() < 1e-3  # float and double loops stay together
+
+
+def test_control_task_host_build_agrees_with_target_and_is_valgrind_clean(tmp_path):
+    # Same control task and generated float C compiled for x86 with hal_host.c.
+    proc = subprocess.run(["make", "-C", str(MCU), "-s", "build/host/pil_closed_loop",
+                           "build/pil_closed_loop.elf"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    config = scenario("line", controller="asmc", preset="realistic").with_values(
+        sim={"control_rate": 1000.0}, scenario={"duration": 2.0})
+    closed_loop_io.write_config(tmp_path / "cfg.bin", config)
+    host = subprocess.run(["valgrind", "-q", "--error-exitcode=99", str(BUILD / "host" / "pil_closed_loop"),
+                           str(tmp_path / "cfg.bin"), str(tmp_path / "host.bin")],
+                          capture_output=True, text=True, timeout=120)
+    assert host.returncode == 0, host.stdout + host.stderr
+    status, target = run_fw("pil_closed_loop", str(tmp_path / "cfg.bin"), str(tmp_path / "t.bin"))
+    assert status == 0, target
+    for name in ("x_e", "y_e", "theta_e", "mse", "chatter"):
+        assert float(kv(host.stdout, f"metric_{name}")) == pytest.approx(
+            float(kv(target, f"metric_{name}")), rel=1e-4), name

@@ -7,7 +7,9 @@
 
 #include "closed_loop_format.h"
 #include "control_task.h"
+#ifdef MCU_TARGET
 #include "cycles.h"
+#endif
 #include "hal.h"
 #include "hostio.h"
 #include "plant_world.h"
@@ -71,7 +73,11 @@ int app_main(int argc, char *argv[])
         hal_wait_tick();
         const float gamma[2] = {task.controller.gamma_1, task.controller.gamma_2};
         (void)control_task_step(&task);
+#ifdef MCU_TARGET
         const uint32_t counts = cycles_count_in_period();
+#else
+        const uint32_t counts = 0u; /* no SysTick on the host */
+#endif
         worst_counts = counts > worst_counts ? counts : worst_counts;
 
         const float *e = task.output.tracking_error;
@@ -114,6 +120,8 @@ int app_main(int argc, char *argv[])
     print_kv_f32("metric_final_error", final_error);
     /* From the tick to the end of the step: wake-up, sensing, reference,
      * controller, actuation (the plant runs later, inside hal_wait_tick). */
+#ifdef MCU_TARGET
     print_kv_u32("worst_sample_insn_quantised", cycles_counts_to_insn(worst_counts));
+#endif
     return (task.faults == 0u && !hal_fault_overrun()) ? 0 : 1;
 }
