@@ -1,0 +1,37 @@
+"""Rollout bookkeeping: rows at t_k = k dt, final state = state at the last row,
+also when the run spans several CasADi evaluations (chunks)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from model import config
+from sim import simulate as simulation
+
+
+@pytest.mark.parametrize("extra", [-1, 0, 1, 2])
+def test_simulation_rollout_final_state_is_last_row_across_chunks(simulated, extra):
+    dt = 0.001
+    samples = simulation.CHUNK + extra            # rows k = 0 .. samples - 1
+    cfg = config.scenario("line", "asmc").with_values(
+        scenario={"duration": (samples - 1) * dt})
+    run = simulated(cfg)
+    table = run.table
+    assert len(table["t"]) == samples
+    assert np.allclose(table["t"], np.arange(samples) * dt, rtol=0, atol=1e-12)
+    last = np.array([table[n][-1] for n in ("x", "y", "theta", "v", "w")])
+    assert np.array_equal(run.final_plant_state, last)
+    assert np.array_equal(run.final_controller_state[2:], [table["gamma1"][-1],
+                                                           table["gamma2"][-1]])
+
+
+def test_simulation_rollout_chunked_equals_single_evaluation(simulated, monkeypatch):
+    """Splitting the run into chunks does not change a single bit of it."""
+    cfg = config.scenario("eight", "smc").with_values(scenario={"duration": 2.5})
+    whole = simulated(cfg)
+    monkeypatch.setattr(simulation, "CHUNK", 700)
+    pieces = simulation.simulate(cfg)
+    assert np.array_equal(pieces.data, whole.data)
+    assert np.array_equal(pieces.final_plant_state, whole.final_plant_state)
+    assert np.array_equal(pieces.final_controller_state, whole.final_controller_state)
