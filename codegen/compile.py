@@ -1,0 +1,76 @@
+"""Compile the generated C and its check programs (used by tests/ and bench/).
+
+Every build uses the strict flags of the issue, ``-std=c99 -Wall -Wextra
+-Werror -pedantic``; the float build adds ``-Wdouble-promotion`` so an
+implicit float -> double conversion is an error, not a silent slowdown.
+"""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+from .tree import GENERATED, REPOSITORY
+
+__all__ = ["STRICT", "SANITIZERS", "ARM_FLAGS", "CHECK_PROGRAMS", "function_sources",
+           "api_sources", "compile_program", "compile_objects", "undefined_symbols"]
+
+STRICT = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"]
+SANITIZERS = ["-O1", "-g", "-fno-omit-frame-pointer", "-fsanitize=address,undefined",
+              "-fno-sanitize-recover=all"]
+#: Cortex-M4F with its single-precision FPU, hard-float ABI.
+ARM_FLAGS = ["-mcpu=cortex-m4", "-mthumb", "-mfpu=fpv4-sp-d16", "-mfloat-abi=hard"]
+CHECK_PROGRAMS = REPOSITORY / "codegen" / "c"
+
+
+def _precision_flags(precision: str) -> list[str]:
+    return ["-Wdouble-promotion"] if precision == "float" else []
+
+
+def function_sources(precision: str, root: Path = GENERATED) -> list[Path]:
+    """The raw CasADi Function sources of one precision."""
+    return sorted(p for p in (Path(root) / precision).glob("wmr_*.c")
+                  if not p.name.endswith("_controller.c"))
+
+
+def api_sources(precision: str, root: Path = GENERATED) -> list[Path]:
+    """The typed controller API sources (and the steps they call)."""
+    folder = Path(root) / precision
+    return [folder / n for n in ("wmr_controller.c", "wmr_smc_controller.c",
+                                 "wmr_asmc_controller.c", "wmr_smc_step.c", "wmr_asmc_step.c")]
+
+
+def compile_program(main: Path, sources: list[Path], output: Path, precision: str,
+                    sanitize: bool = False, root: Path = GENERATED,
+                    compiler: str = "gcc") -> Path:
+    """Build ``main`` with ``sources`` into ``output``; CalledProcessError with the log."""
+    flags = STRICT + _precision_flags(precision) + (SANITIZERS if sanitize else ["-O2"])
+    command = [compiler, *flags, f"-DWMR_REAL={precision}", f"-I{Path(root)}",
+               f"-I{Path(root) / precision}", str(main), *map(str, sources), "-o", str(output), "-lm"]
+    done = subprocess.run(command, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise subprocess.CalledProcessError(done.returncode, command, done.stdout, done.stderr)
+    return output
+
+
+def compile_objects(sources: list[Path], folder: Path, precision: str,
+                    compiler: str = "gcc", extra: tuple[str, ...] = ()) -> list[Path]:
+    """Compile each source to an object in ``folder`` (-O2, strict flags)."""
+    objects = []
+    for source in sources:
+        target = Path(folder) / (source.stem + ".o")
+        command = [compiler, *STRICT, *_precision_flags(precision), "-O2", *extra,
+                   "-c", str(source), "-o", str(target)]
+        done = subprocess.run(command, capture_output=True, text=True)
+        if done.returncode != 0:
+            raise subprocess.CalledProcessError(done.returncode, command, done.stdout, done.stderr)
+        objects.append(target)
+    return objects
+
+
+def undefined_symbols(objects: list[Path], nm: str = "nm") -> set[str]:
+    """Every symbol the objects need from elsewhere (``nm -u``)."""
+    done = subprocess.run([nm, "-u", *map(str, objects)], capture_output=True, text=True,
+                          check=True)
+    return {line.split()[-1] for line in done.stdout.splitlines()
+            if line.strip() and not line.endswith(":")}

@@ -1,0 +1,145 @@
+"""The typed C controller API: same numbers as CasADi, fault guard, voltage limit.
+
+The harness codegen/c/check_controller_api.c runs init + one step per input line.
+Expected values come from independent paths: CasADi's own evaluation of
+wmr_<kind>_step (the golden rows) and the Python guard sim/safe_step.py.
+"""
+
+from __future__ import annotations
+
+import subprocess
+
+import numpy as np
+import pytest
+
+from codegen import compile as build
+from codegen import vectors
+from model import config, functions, names, reference
+from sim.safe_step import SafeStep, Status
+
+MAIN = build.CHECK_PROGRAMS / "check_controller_api.c"
+TOLERANCE = {"double": vectors.DOUBLE_TOLERANCE, "float": vectors.FLOAT_TOLERANCE}
+
+
+@pytest.fixture(scope="module")
+def harness(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("api")
+    return {p: build.compile_program(MAIN, build.api_sources(p), folder / f"api_{p}", p)
+            for p in ("double", "float")}
+
+
+def line(kind, pose, velocity, sample, state, parameters, step_parameters=None) -> str:
+    step_parameters = parameters if step_parameters is None else step_parameters
+    values = [*pose, *velocity, *sample, *state, *parameters, *step_parameters]
+    return kind + " " + " ".join(repr(float(v)) for v in values)
+
+
+def run(binary, lines) -> list[dict]:
+    done = subprocess.run([str(binary)], input="\n".join(lines) + "\n", capture_output=True,
+                          text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+    results = []
+    for text in done.stdout.splitlines():
+        words = text.split()
+        numbers = np.array([float(w) for w in words[2:]])
+        results.append({"init": int(words[0]), "step": int(words[1]),
+                        "torque": numbers[0:2], "voltage": numbers[2:4],
+                        "surface": numbers[4:6], "velocity_error": numbers[6:8],
+                        "tracking_error": numbers[8:11], "saturated": numbers[11],
+                        "state": numbers[12:16], "unchanged": numbers[16] == 1})
+    return results
+
+
+def nominal(preset="realistic"):
+    cfg = config.scenario("eight", preset=preset, controller="asmc")
+    return dict(pose=[-5.0, -1.0, 0.1], velocity=[0.2, -0.1],
+                sample=list(np.array(reference.eight()(0.5)).ravel()),
+                state=[0.01, -0.02, 3.0, 4.0], parameters=cfg.controller_vector())
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+@pytest.mark.parametrize("kind", ["smc", "asmc"])
+def test_generated_api_step_equals_casadi_step(harness, kind, precision):
+    rows = vectors.golden_rows(functions.controller_step(kind))
+    guard = SafeStep(kind)
+    lines, expected = [], []
+    for inputs, outputs in rows:
+        pose, velocity, sample, state, parameters = inputs
+        if guard(pose, velocity, sample, state, parameters).status is not Status.OK:
+            continue
+        lines.append(line(kind, pose, velocity, sample, state, parameters))
+        expected.append(outputs)
+    assert len(lines) >= 30
+    for result, outputs in zip(run(harness[precision], lines), expected):
+        assert (result["init"], result["step"]) == (0, 0)
+        computed = np.concatenate([result["torque"], result["voltage"], result["state"],
+                                   result["surface"], result["velocity_error"],
+                                   result["tracking_error"], [result["saturated"]]])
+        assert vectors.error_ratio(computed, np.concatenate(outputs)) <= TOLERANCE[precision]
+
+
+FAULTS = [("pose", 0, np.nan), ("pose", 2, np.inf), ("velocity", 1, -np.inf),
+          ("sample", 3, np.nan), ("state", 2, np.inf), ("step_parameters", 13, np.nan),
+          ("pose", 0, 2e6), ("velocity", 0, -5e3), ("sample", 6, 1e7), ("state", 0, -2e6),
+          ("step_parameters", 0, 0.0), ("step_parameters", 13, -0.05),
+          ("step_parameters", names.CONTROLLER_PARAMETERS.index("anti_windup"), 2.0)]
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+@pytest.mark.parametrize("kind", ["smc", "asmc"])
+def test_generated_api_fault_gives_zero_output_and_untouched_state(harness, kind, precision):
+    guard = SafeStep(kind)
+    lines, statuses = [], []
+    for field, index, value in FAULTS:
+        values = nominal()
+        values["step_parameters"] = list(values["parameters"])
+        values[field] = list(values[field])
+        values[field][index] = value
+        lines.append(line(kind, values["pose"], values["velocity"], values["sample"],
+                          values["state"], values["parameters"], values["step_parameters"]))
+        statuses.append(guard(values["pose"], values["velocity"], values["sample"],
+                              values["state"], values["step_parameters"]).status)
+    assert Status.NOT_FINITE in statuses and Status.OUT_OF_RANGE in statuses
+    for result, status in zip(run(harness[precision], lines), statuses):
+        assert result["init"] == 0
+        assert result["step"] == int(status) != 0
+        for name in ("torque", "voltage", "surface", "velocity_error", "tracking_error"):
+            assert not result[name].any(), name     # output was pre-filled with 123
+        assert result["saturated"] == 0 and result["unchanged"]
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_generated_api_init_refuses_bad_parameters(harness, precision):
+    values = nominal()
+    bad = list(values["parameters"])
+    bad[names.CONTROLLER_PARAMETERS.index("epsilon")] = 0.0        # sat(s/eps) needs eps > 0
+    results = run(harness[precision], [line("asmc", values["pose"], values["velocity"],
+                                            values["sample"], values["state"], bad, bad)])
+    assert results[0]["init"] == int(Status.OUT_OF_RANGE)
+    assert results[0]["step"] == 4                                 # WMR_STATUS_BAD_ARGUMENT
+    assert not results[0]["voltage"].any()
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_generated_api_voltage_never_exceeds_the_limit(harness, precision):
+    rng = np.random.default_rng(3)
+    values = nominal("realistic")
+    limit = values["parameters"][names.CONTROLLER_PARAMETERS.index("voltage_limit")]
+    poses = [([rng.uniform(-8, 8), rng.uniform(-8, 8), rng.uniform(-3, 3)],
+              [rng.uniform(-2, 2), rng.uniform(-4, 4)]) for _ in range(40)]
+
+    def lines(parameters):
+        return [line("asmc", pose, velocity, values["sample"], values["state"], parameters)
+                for pose, velocity in poses]
+
+    results = run(harness[precision], lines(values["parameters"]))
+    assert all(r["step"] == 0 for r in results)
+    assert max(np.abs(r["voltage"]).max() for r in results) <= limit
+    saturated = [r for r in results if r["saturated"] == 1]
+    assert len(saturated) > 10                       # far poses do demand more than V_max
+    assert all(np.isclose(np.abs(r["voltage"]).max(), limit) for r in saturated)
+    # Without a limit (V_max = 0) the same demands exceed it: the clipping is real.
+    free = list(values["parameters"])
+    free[names.CONTROLLER_PARAMETERS.index("voltage_limit")] = 0.0
+    unlimited = run(harness[precision], lines(free))
+    assert max(np.abs(r["voltage"]).max() for r in unlimited) > limit
