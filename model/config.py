@@ -96,7 +96,7 @@ SCHEMA: dict[str, tuple[type, dict[str, Field]]] = {
     "sliding": (Sliding, {
         "beta": Field("real", **POSITIVE, high=1e4, unit="1/s"),
         "epsilon": Field("real", **POSITIVE, high=1e4),
-        "switching_gain": Field("pair", **NONNEGATIVE, high=1e6),
+        "switching_gain": Field("pair", **POSITIVE, high=1e6),
     }),
     "adaptive": (Adaptive, {
         "rho": Field("pair", **POSITIVE, high=1e8),
@@ -139,22 +139,30 @@ _GAINS = {
     "sliding": {"beta": 5.0, "epsilon": 0.05, "switching_gain": [1.0, 1.0]},
     "adaptive": {"rho": [50.0, 50.0], "gamma0": [0.0, 0.0]},
 }
+
+
+def _with_gains(sections: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """The preset's own keys merged over the default gains, key by key."""
+    merged = {section: dict(values) for section, values in _GAINS.items()}
+    for section, values in sections.items():
+        merged.setdefault(section, {}).update(values)
+    return merged
+
+
 PRESETS: dict[str, dict[str, dict[str, Any]]] = {
-    "paper": {
+    "paper": _with_gains({
         "robot": {"mass": 5.0, "inertia": 2.5, "wheel_separation": 0.06, "wheel_radius": 0.15},
         "motor": {"voltage_limit": 0.0},
         "adaptive": {"gamma_max": [0.0, 0.0]},
         "safety": {"anti_windup": False, "integral_limit": [0.0, 0.0]},
-        **_GAINS,
-    },
-    "realistic": {
+    }),
+    "realistic": _with_gains({
         "robot": {"mass": 5.0, "inertia": 2.5, "wheel_separation": 0.30, "wheel_radius": 0.03},
         "motor": {"armature_resistance": 2.18, "torque_constant": 0.0116,
                   "back_emf_constant": 0.0116, "gear_ratio": 30.0, "voltage_limit": 12.0},
         "adaptive": {"gamma_max": [50.0, 50.0]},
         "safety": {"anti_windup": True, "integral_limit": [2.0, 2.0]},
-        **_GAINS,
-    },
+    }),
 }
 
 #: Per-trajectory defaults the user did not set (spec section 6).
@@ -219,6 +227,12 @@ def _check_consistency(config: Config) -> None:
                 f"whole multiple (>= 1) of sim.dt = {sim.dt:g} s")
     if config.scenario.duration < sim.dt:
         raise ConfigError(f"scenario.duration = {config.scenario.duration:g}: must be >= sim.dt")
+    if config.scenario.trajectory == "expression":
+        from .reference import from_expressions
+        try:
+            from_expressions(config.reference.x, config.reference.y)
+        except ValueError as error:
+            raise ConfigError(str(error)) from None
 
 
 def from_toml(text: str, source: str = "<string>") -> Config:

@@ -34,7 +34,7 @@ NUMERIC = {
     "kinematic.k3": ("real", 2.0, 0.0, True),
     "sliding.beta": ("real", 5.0, 0.0, True),                   # beta > 0
     "sliding.epsilon": ("real", 0.05, 0.0, True),               # epsilon > 0
-    "sliding.switching_gain": ("pair", [1.0, 1.0], 0.0, False),
+    "sliding.switching_gain": ("pair", [1.0, 1.0], 0.0, True),  # spec 4: K > 0
     "adaptive.rho": ("pair", [50.0, 50.0], 0.0, True),          # rho_i > 0
     "adaptive.gamma0": ("pair", [0.0, 0.0], 0.0, False),
     "adaptive.gamma_max": ("pair", [0.0, 0.0], 0.0, False),     # 0 = unbounded

@@ -69,22 +69,51 @@ def test_simulation_reproduction_asmc_beats_smc_on_eight(simulated):
         f"paper's chatter mean|v_r - v|: ASMC {asmc['chatter']:.5f}, SMC {smc['chatter']:.5f}"
 
 
-@pytest.mark.parametrize("trajectory", ["line", "eight"])
-def test_simulation_reproduction_gamma_rises_and_settles(simulated, trajectory):
-    table = simulated(config.scenario(trajectory, "asmc")).table
+def gamma_rise_and_drift(table):
+    """Per gain: (whole rise, change over the last SETTLE_WINDOW, time to 90 % of the rise)."""
     t = table["t"]
     earlier = np.searchsorted(t, t[-1] - SETTLE_WINDOW)
+    result = []
     for name in ("gamma1", "gamma2"):
         gamma = table[name]
         rise = gamma[-1] - gamma[0]
+        reached = t[np.argmax(gamma - gamma[0] >= 0.9 * rise)] if rise > 0 else np.inf
+        result.append((name, rise, abs(gamma[-1] - gamma[earlier]), reached))
+    return result
+
+
+@pytest.mark.parametrize("scenario", ["eight", "line-undisturbed"])
+def test_simulation_reproduction_gamma_rises_and_settles(simulated, scenario):
+    table = simulated(config.scenario(scenario, "asmc")).table
+    for name, rise, drift, reached in gamma_rise_and_drift(table):
         assert rise > 0, f"{name} did not rise"
-        drift = abs(gamma[-1] - gamma[earlier])
         assert drift <= SETTLE_FRACTION * rise, (
-            f"{trajectory}: {name} moved {drift:.4f} over the last {SETTLE_WINDOW:g} s, "
-            f"{100 * drift / rise:.2f} % of its rise {rise:.4f} (final {gamma[-1]:.4f})")
+            f"{scenario}: {name} moved {drift:.4f} over the last {SETTLE_WINDOW:g} s, "
+            f"{100 * drift / rise:.2f} % of its rise {rise:.4f}")
         # "rises quickly": 90 % of the rise within the first 10 % of the run
-        reached = t[np.argmax(gamma - gamma[0] >= 0.9 * rise)]
-        assert reached <= 0.1 * t[-1], f"{name} reached 90 % of its rise only at {reached:.2f} s"
+        assert reached <= 0.1 * table["t"][-1], f"{name} reached 90 % only at {reached:.2f} s"
+
+
+def test_simulation_reproduction_gamma_creeps_on_the_disturbed_line(simulated):
+    """Law (30) has no equilibrium while s != 0: under the persistent disturbance
+    of the line, s stays ~ eps delta / Gamma_hat inside the layer and Gamma_hat
+    keeps growing at rho delta^2 eps / Gamma_hat^2 (README, "Gains").  Here the
+    paper's claim does not hold; the test pins the finding: still growing at
+    the end, more slowly than at the start, and settled without the disturbance
+    (test above)."""
+    run = simulated(config.scenario("line", "asmc").with_values(scenario={"duration": 40.0}))
+    table = run.table
+    t = table["t"]
+    unsettled = []
+    for name in ("gamma1", "gamma2"):
+        gamma = table[name]
+        start, middle, late = np.searchsorted(t, [10.0, 20.0, 30.0])
+        earlier, last = gamma[middle] - gamma[start], gamma[-1] - gamma[late]
+        assert last > 1e-3, f"{name} stopped growing: {last:.2e} over the last 10 s"
+        assert last < earlier, f"{name}: drift {last:.4f} not below the earlier {earlier:.4f}"
+        if last > SETTLE_FRACTION * (gamma[-1] - gamma[0]):
+            unsettled.append(name)
+    assert unsettled, "both gains met the settling criterion: update the README finding"
 
 
 @pytest.mark.parametrize("kind", ["smc", "asmc"])

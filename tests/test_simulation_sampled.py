@@ -47,9 +47,14 @@ def test_simulation_sampled_difference_is_first_order_in_dt(simulated, kind):
     assert coarse[0] / fine[0] >= 1.8 and coarse[1] / fine[1] >= 1.8, (coarse, fine)
 
 
-@pytest.mark.parametrize("rate", [1000.0, 100.0])
-@pytest.mark.parametrize("kind", ["smc", "asmc"])
-@pytest.mark.parametrize("trajectory", ["line", "eight"])
+# ASMC on the eight at 100 Hz is absent on purpose: Gamma_hat ~ 39 gives an
+# in-layer gain Gamma_hat/eps ~ 800 1/s, above the sampled-data limit
+# 2 eps / Gamma_hat ~ 2.6 ms < 10 ms (test below).
+@pytest.mark.parametrize("trajectory, kind, rate", [
+    ("line", "smc", 1000.0), ("line", "asmc", 1000.0),
+    ("eight", "smc", 1000.0), ("eight", "asmc", 1000.0),
+    ("line", "smc", 100.0), ("line", "asmc", 100.0), ("eight", "smc", 100.0),
+])
 def test_simulation_sampled_runs_and_tracks(simulated, trajectory, kind, rate):
     run = simulated(sampled(trajectory, kind, rate))
     table = run.table
@@ -66,6 +71,19 @@ def test_simulation_sampled_runs_and_tracks(simulated, trajectory, kind, rate):
                     f" error norm {norm[last]:.3g}")
     worst = norm[final_window(table)].max()
     assert worst <= FINAL_ERROR, f"{trajectory}/{kind} at {rate:g} Hz: error up to {worst:.4f}"
+
+
+def test_simulation_sampled_asmc_eight_too_slow_for_its_gain_diverges(simulated):
+    """At 100 Hz the adapted in-layer gain exceeds the sampled-data limit: s
+    overshoots the layer every sample, law (30) keeps raising Gamma_hat, and
+    the loop leaves any bound (the stability check reports the limit)."""
+    table = simulated(sampled("eight", "asmc", 100.0)).table
+    gamma = table["gamma1"]
+    rate_limit = 2 * 0.05 / 0.01  # 2 eps / T_s: the largest in-layer gain sampling allows
+    crossed = np.argmax(gamma > rate_limit)
+    assert crossed > 0, "Gamma_hat never exceeded the sampling limit"
+    peak = np.nanmax(np.where(np.isfinite(gamma), gamma, np.nan))
+    assert peak > 100 * rate_limit or not np.isfinite(gamma).all(), f"peak Gamma_hat {peak:.3g}"
 
 
 def test_simulation_sampled_holds_voltage_between_samples(simulated, numpy_baseline):
