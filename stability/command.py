@@ -1,0 +1,45 @@
+"""``wmr-asmc check``: the paper's Lyapunov claims and the sampled-data limit.
+
+Exit status 0 when the check ran (a FAIL is a finding about the paper's
+claims, not an error of the tool), 2 on a bad configuration.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from model import config as configuration
+
+from . import claims, report
+
+__all__ = ["add_arguments", "run"]
+
+
+def _positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text}: must be an integer >= 1")
+    return value
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--config", type=Path,
+                        help="TOML scenario file (spec section 8); default: the paper preset")
+    parser.add_argument("--json", action="store_true", help="print the results as JSON")
+    parser.add_argument("--samples", type=_positive_int, default=claims.Settings.samples,
+                        help="seeded samples per objective (default %(default)s)")
+    parser.add_argument("--seed", type=int, default=claims.Settings.seed,
+                        help="sampling seed (default %(default)s)")
+    parser.add_argument("--claim", action="append", choices=report.ALL_CLAIMS,
+                        help="check only this claim (repeatable)")
+
+
+def run(args: argparse.Namespace) -> int:
+    config = configuration.load(args.config) if args.config else configuration.from_mapping({})
+    settings = claims.Settings(samples=args.samples, seed=args.seed)
+    results = report.run_check(config, settings, args.claim)
+    print(report.to_json(results) if args.json else report.to_text(results))
+    sys.stdout.flush()
+    return 0

@@ -1,0 +1,68 @@
+"""Sampled-data limit: closed form of one sliding channel, and the nonlinear
+sampled simulation on either side of the reported period."""
+
+import numpy as np
+import pytest
+
+from model import config as configuration
+from sim.simulate import simulate
+from stability import sampled_data
+
+
+@pytest.fixture(scope="module")
+def smc():
+    """SMC on the line with K = 20: limit near 2 eps / K = 5 ms."""
+    return configuration.from_mapping({
+        "scenario": {"trajectory": "line", "controller": "smc"},
+        "sliding": {"switching_gain": [20.0, 20.0]}})
+
+
+@pytest.mark.parametrize("gamma", [(200.0, 100.0), (50.0, 20.0)])
+def test_stability_sampled_data_one_channel_matches_closed_form(gamma):
+    config = configuration.from_mapping({"scenario": {"trajectory": "line"}})
+    epsilon = config.sliding.epsilon
+    for channel in (0, 1):
+        limit = sampled_data.channel_limit(config, channel, gamma)
+        assert limit == pytest.approx(2 * epsilon / gamma[channel], rel=0.01)
+
+
+def test_stability_sampled_data_whole_loop_no_longer_than_one_channel(smc):
+    whole = sampled_data.max_sample_period(smc)
+    assert 0 < whole <= sampled_data.channel_limit(smc, 0) * (1 + 1e-9)
+    assert np.max(sampled_data.linearise(smc).continuous_eigenvalues().real) < 0
+
+
+def tail_surface(config):
+    """Largest |s_i| over the last half of a nonlinear sampled run (from its CSV table)."""
+    table = simulate(config).table
+    half = len(table["t"]) // 2
+    values = np.concatenate([table["s1"][half:], table["s2"][half:]])
+    return float(np.max(np.abs(values))) if np.all(np.isfinite(values)) else np.inf
+
+
+def test_stability_sampled_data_simulation_chatters_above_limit_converges_below(smc):
+    limit = sampled_data.max_sample_period(smc)
+    epsilon = smc.sliding.epsilon
+    below = sampled_data.confirmation_config(smc, 0.9 * limit, (20.0, 20.0), duration=5.0)
+    above = sampled_data.confirmation_config(smc, 1.1 * limit, (20.0, 20.0), duration=5.0)
+    assert below.sample_period < limit < above.sample_period
+    assert tail_surface(below) < 0.2 * epsilon
+    assert tail_surface(above) > epsilon
+
+
+def test_stability_sampled_data_warns_only_when_rate_too_slow(smc):
+    limit = sampled_data.max_sample_period(smc)
+    slow = smc.with_values(sim={"control_rate": 0.8 / limit})
+    fast = smc.with_values(sim={"control_rate": 1.25 / limit})
+    message = sampled_data.control_rate_warning(slow)
+    assert message is not None and "control_rate" in message
+    assert sampled_data.control_rate_warning(fast) is None
+    assert sampled_data.control_rate_warning(smc) is None      # continuous controller
+
+
+def test_stability_sampled_data_unbounded_gamma_warning_names_critical_gain():
+    config = configuration.from_mapping({"sim": {"control_rate": 100.0}})
+    message = sampled_data.control_rate_warning(config)
+    assert message is not None and "gamma_max" in message
+    critical = sampled_data.critical_gain(config, 0.01)
+    assert critical == pytest.approx(2 * config.sliding.epsilon / 0.01, rel=0.05)
