@@ -1,8 +1,12 @@
 """One simulation of a campaign run, and the numbers runs.csv keeps of it.
 
 :func:`run_one` is the single entry the campaign calls; which simulator runs
-behind it is chosen in :data:`BACKEND` (one line).  The Python backend here is
-a CasADi ``mapaccum`` rollout of the firmware loop with sensor noise:
+behind it is chosen in :data:`BACKEND` (one line).  The default is the
+generated C simulator (sim/c/, :func:`c_series`), which draws its sensor noise
+from its own seeded generator; the Python backend (:func:`python_series`)
+is a CasADi ``mapaccum`` rollout of the same firmware loop, noise drawn by
+numpy, used for replays' full series and as the independent check of the C
+path (without noise both give the same trajectory).  The firmware loop:
 
 * every controller sample k (period 1/control_rate) the controller
   ``wmr_<kind>_step`` sees the true pose and velocities plus Gaussian noise
@@ -40,7 +44,7 @@ from sim import metrics
 
 from .sampling import RunSample, apply
 
-__all__ = ["run_one", "python_series", "python_metrics", "series_metrics",
+__all__ = ["run_one", "series", "python_series", "c_series", "series_metrics", "run_many", "BACKENDS", "check",
            "METRIC_COLUMNS", "SERIES_COLUMNS", "BACKEND", "CONVERGED_POSITION",
            "CONVERGED_HEADING", "FINAL_WINDOW"]
 
@@ -118,11 +122,21 @@ def _nominal_matrix(gains: ca.MX) -> ca.MX:
     return ca.Function("nominal_input_matrix", [symbol], [matrix])(gains)
 
 
+def _noise_std(sample: RunSample) -> list[float]:
+    """Noise standard deviations on [x, y, theta, v, w] of one run."""
+    return [sample.position_noise, sample.position_noise, sample.heading_noise,
+            sample.velocity_noise, sample.velocity_noise]
+
+
+def _converged(scores: dict[str, float]) -> float:
+    return float(scores["final_position_error"] <= CONVERGED_POSITION
+                 and scores["final_heading_error"] <= CONVERGED_HEADING)
+
+
 def _noise(sample: RunSample, count: int) -> np.ndarray:
     """(5, count) Gaussian measurement noise on [x, y, theta, v, w] of one run."""
     rng = np.random.default_rng(sample.noise_seed)
-    scale = np.array([sample.position_noise, sample.position_noise, sample.heading_noise,
-                      sample.velocity_noise, sample.velocity_noise])
+    scale = np.array(_noise_std(sample))
     return rng.standard_normal((count, 5)).T * scale[:, None]
 
 
@@ -169,8 +183,7 @@ def series_metrics(config: Config, controller: str, data: np.ndarray) -> dict[st
     position = np.hypot(table["x_e"], table["y_e"])
     scores["final_position_error"] = float(position[final].max())
     scores["final_heading_error"] = float(np.abs(table["theta_e"][final]).max())
-    scores["converged"] = float(scores["final_position_error"] <= CONVERGED_POSITION
-                                and scores["final_heading_error"] <= CONVERGED_HEADING)
+    scores["converged"] = _converged(scores)
     p = dict(zip(names.CONTROLLER_PARAMETERS, config.controller_vector()))
     lyapunov = (0.5 * (table["x_e"] ** 2 + table["y_e"] ** 2)
                 + (1 - np.cos(table["theta_e"])) / p["k2"]
@@ -188,15 +201,145 @@ def series_metrics(config: Config, controller: str, data: np.ndarray) -> dict[st
     return scores
 
 
-def python_metrics(config: Config, sample: RunSample, controller: str) -> dict[str, float]:
-    """runs.csv numbers of one simulation by the Python rollout."""
-    return series_metrics(config, controller, python_series(config, sample, controller))
+_EXECUTABLE: list = []
+_TRUE_QUANTITIES: dict[int, ca.Function] = {}
 
 
-#: The simulator behind every campaign run (switch here, one line).
-BACKEND = python_metrics
+def _true_quantities(count: int) -> ca.Function:
+    """``f(plant, reference_pose, voltage, t, gains, world) -> (true error, delta)``
+    mapped over ``count`` samples: what the C table does not carry."""
+    if count not in _TRUE_QUANTITIES:
+        plant_state = ca.SX.sym("plant", len(names.PLANT_STATE))
+        target, voltage = ca.SX.sym("reference_pose", 3), ca.SX.sym("voltage", 2)
+        t = ca.SX.sym("t")
+        gains = ca.SX.sym("gains", len(names.CONTROLLER_PARAMETERS))
+        world = ca.SX.sym("world", len(names.PLANT_PARAMETERS))
+        error = functions.tracking_error()(plant_state[0:3], target)
+        rate, torque = functions.plant_ode()(plant_state, voltage, t, world)
+        delta = rate[3:5] - ca.mtimes(_nominal_matrix(gains), torque)
+        single = ca.Function("true_quantities", [plant_state, target, voltage, t, gains, world],
+                             [ca.vertcat(error[0:2], ca.atan2(ca.sin(error[2]),
+                                                              ca.cos(error[2]))), delta])
+        _TRUE_QUANTITIES[count] = single.map(count)
+    return _TRUE_QUANTITIES[count]
 
 
-def run_one(config: Config, sample: RunSample, controller: str) -> dict[str, float]:
+def c_series(config: Config, sample: RunSample, controller: str) -> np.ndarray:
+    """Per-sample rows (:data:`SERIES_COLUMNS`) of one run by the generated C simulator.
+
+    The simulator (sim/c/, generated/double only) writes its spec-section-8
+    table; the true tracking error and delta, which it does not carry (its
+    x_e is the controller's, from the noisy measurement), are evaluated from
+    the table's true states by the model's own Functions.
+    """
+    import subprocess
+    import tempfile
+    from pathlib import Path
+
+    from sim import c_simulator
+
+    if not _EXECUTABLE:
+        _EXECUTABLE.append(c_simulator.build())
+    scenario = apply(config, sample, controller)
+    noise = _noise_std(sample)
+    with tempfile.TemporaryDirectory(prefix="wmr_sweep_") as name:
+        folder = Path(name)
+        (folder / "input.txt").write_text(
+            c_simulator.input_text(scenario, noise, sample.noise_seed), encoding="utf-8")
+        done = subprocess.run([str(_EXECUTABLE[0]), str(folder / "input.txt"), "--binary",
+                               str(folder / "table.bin")], capture_output=True, text=True)
+        if done.returncode != 0:
+            raise RuntimeError(f"C simulator failed ({done.returncode}): {done.stderr.strip()}")
+        table = np.fromfile(folder / "table.bin", dtype=np.float64).reshape(
+            -1, len(names.CSV_COLUMNS))
+    column = {name: table[:, i] for i, name in enumerate(names.CSV_COLUMNS)}
+    count = table.shape[0]
+    plant_state = np.vstack([column[n] for n in names.PLANT_STATE])
+    target = np.vstack([column["x_r"], column["y_r"], column["theta_r"]])
+    voltage = np.vstack([column["volt_r"], column["volt_l"]])
+    with np.errstate(all="ignore"):
+        error, delta = _true_quantities(count)(
+            plant_state, target, voltage, column["t"].reshape(1, -1),
+            np.array(scenario.controller_vector()), np.array(scenario.plant_vector()))
+    error, delta = np.asarray(error), np.asarray(delta)
+    beta, limit = scenario.sliding.beta, scenario.motor.voltage_limit
+    # s = e_c + beta * integral (14), so the integral is (s - e_c) / beta.
+    integral_v = (column["s1"] - column["e_v"]) / beta
+    integral_w = (column["s2"] - column["e_w"]) / beta
+    # A clipped voltage equals the limit exactly (fmin/fmax), so this is "saturated".
+    saturated = ((np.maximum(np.abs(column["volt_r"]), np.abs(column["volt_l"])) >= limit)
+                 if limit > 0 else np.zeros(count))
+    series = {"x_e": error[0], "y_e": error[1], "theta_e": error[2],
+              "integral_v": integral_v, "integral_w": integral_w,
+              "delta1": delta[0], "delta2": delta[1], "saturated": saturated.astype(float)}
+    return np.column_stack([series[n] if n in series else column[n] for n in SERIES_COLUMNS])
+
+
+def _nominal_world(scenario: Config) -> list[float]:
+    """The world the controller believes in: nominal m and I, no disturbance, no payload."""
+    return scenario.with_values(plant={"mass_scale": 1.0, "inertia_scale": 1.0},
+                                scenario={"disturbance": False, "payload": False}).plant_vector()
+
+
+def _c_scores(config: Config, jobs: list[tuple[RunSample, str]]) -> list[dict[str, float]]:
+    from . import c_runner
+
+    lines = []
+    for sample, controller in jobs:
+        scenario = apply(config, sample, controller)
+        lines.append(c_runner.input_line(scenario, _nominal_world(scenario), _noise_std(sample),
+                                         sample.noise_seed))
+    rows = []
+    for (sample, controller), result in zip(jobs, c_runner.run_scores(lines, FINAL_WINDOW)):
+        scores = {name: math.nan for name in METRIC_COLUMNS}
+        scores["finite"], scores["converged"] = 0.0, 0.0
+        if result is not None:
+            scores.update(result)
+            scores["finite"] = 1.0
+            scores["converged"] = _converged(scores)
+        rows.append(scores)
+    return rows
+
+
+def _series_scores(simulate):
+    def scores(config: Config, jobs: list[tuple[RunSample, str]]) -> list[dict[str, float]]:
+        return [series_metrics(config, controller, simulate(config, sample, controller))
+                for sample, controller in jobs]
+    return scores
+
+
+#: Simulators a campaign can run on, by the name ``--backend`` takes:
+#: name -> (numbers of many runs, per-sample series of one run).
+#: "c" is the batch C campaign simulator (its series, for replays and plots,
+#: come from the thin C simulator, which runs the same loop); "c-table" scores
+#: from the thin simulator's table (slower, the cross-check); "python" is the
+#: CasADi rollout.
+BACKENDS = {"c": (_c_scores, c_series), "c-table": (_series_scores(c_series), c_series),
+            "python": (_series_scores(python_series), python_series)}
+#: The simulator behind every campaign run unless told otherwise (one line).
+BACKEND = "c"
+
+
+def check(config: Config, backend: str | None = None) -> None:
+    """Raise ConfigError now if ``backend`` cannot run ``config`` (before any run)."""
+    if (backend or BACKEND) != "python":
+        from sim import c_simulator
+        c_simulator.input_text(config.with_values(sim={"control_rate": 1000.0}))
+
+
+def series(config: Config, sample: RunSample, controller: str,
+           backend: str | None = None) -> np.ndarray:
+    """Per-sample rows of one run and one controller on ``backend`` (default BACKEND)."""
+    return BACKENDS[backend or BACKEND][1](config, sample, controller)
+
+
+def run_many(config: Config, jobs: list[tuple[RunSample, str]],
+             backend: str | None = None) -> list[dict[str, float]]:
+    """runs.csv numbers of several (run, controller) simulations, in order."""
+    return BACKENDS[backend or BACKEND][0](config, jobs)
+
+
+def run_one(config: Config, sample: RunSample, controller: str,
+            backend: str | None = None) -> dict[str, float]:
     """runs.csv numbers of one run with one controller."""
-    return BACKEND(config, sample, controller)
+    return run_many(config, [(sample, controller)], backend)[0]

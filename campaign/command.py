@@ -60,16 +60,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="run on an existing Dask cluster, e.g. tcp://127.0.0.1:8786")
     parser.add_argument("--replay", type=_seed, metavar="SEED", default=None,
                         help="re-run the one run with this run seed (from runs.csv)")
+    parser.add_argument("--backend", choices=sorted(backend.BACKENDS), default=backend.BACKEND,
+                        help="simulator: the generated C simulator (default) or the Python "
+                             "rollout (sensor noise drawn differently, so other numbers)")
     parser.add_argument("--plot", action="store_true",
                         help="also write metric_distributions.png and worst_path.png")
     parser.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
 
 
-def _series_tables(config, seed: int) -> dict[str, dict[str, np.ndarray]]:
+def _series_tables(config, seed: int, simulator: str) -> dict[str, dict[str, np.ndarray]]:
     sample = draw(config, 0, seed)
     tables = {}
     for kind in CONTROLLERS:
-        data = backend.python_series(config, sample, kind)
+        data = backend.series(config, sample, kind, simulator)
         tables[kind] = {name: data[:, i] for i, name in enumerate(backend.SERIES_COLUMNS)}
     return tables
 
@@ -78,16 +81,18 @@ def run(args: argparse.Namespace) -> int:
     # Everything is validated before anything is written: a bad config leaves
     # an earlier campaign's files as they were.
     config = configuration.load(args.config)
+    backend.check(config, args.backend)
     if args.replay is not None:
         return _replay(config, args)
     started = time.perf_counter()
     rows = runner.run_campaign(config, args.runs, args.seed, workers=args.workers,
-                               scheduler=args.scheduler, progress=not args.quiet)
+                               scheduler=args.scheduler, progress=not args.quiet,
+                               simulator=args.backend)
     elapsed = time.perf_counter() - started
     content = summary.summarise(rows, config_path=str(args.config), seed=args.seed,
                                 runs=args.runs, out=str(args.out),
                                 ranges=Ranges().describe(),
-                                backend_name=backend.BACKEND.__name__)
+                                backend_name=args.backend)
     summary.write_runs(args.out / "runs.csv", rows)
     summary.write_summary(args.out / "summary.json", content)
     written = [args.out / "runs.csv", args.out / "summary.json"]
@@ -95,7 +100,7 @@ def run(args: argparse.Namespace) -> int:
         from . import plots
         written.append(plots.write_distributions(rows, args.out))
         worst_seed = content["worst"]["seed"]
-        written.append(plots.write_worst_path(_series_tables(config, worst_seed),
+        written.append(plots.write_worst_path(_series_tables(config, worst_seed, args.backend),
                                               worst_seed, args.out))
     for kind in CONTROLLERS:
         entry = content["controllers"][kind]
@@ -112,10 +117,11 @@ def run(args: argparse.Namespace) -> int:
 def _replay(config, args: argparse.Namespace) -> int:
     if args.scheduler:
         raise ConfigError("--replay runs locally; drop --scheduler")
-    rows = runner.run_campaign(config, 1, 0, workers=1, progress=False, seeds=[args.replay])
+    rows = runner.run_campaign(config, 1, 0, workers=1, progress=False, seeds=[args.replay],
+                               simulator=args.backend)
     summary.write_runs(args.out / "runs.csv", rows)
     written = [args.out / "runs.csv"]
-    tables = _series_tables(config, args.replay)
+    tables = _series_tables(config, args.replay, args.backend)
     for kind, table in tables.items():
         path = args.out / f"replay_{kind}.csv"
         names = backend.SERIES_COLUMNS

@@ -25,14 +25,12 @@ __all__ = ["COLUMNS", "run_batch", "run_campaign", "Progress"]
 COLUMNS = SAMPLED_COLUMNS + ["controller"] + backend.METRIC_COLUMNS
 
 
-def run_batch(config: Config, samples: list[RunSample]) -> list[dict]:
+def run_batch(config: Config, samples: list[RunSample], simulator: str | None = None) -> list[dict]:
     """runs.csv rows of some runs, each with both controllers (SMC then ASMC)."""
-    rows = []
-    for sample in samples:
-        for controller in CONTROLLERS:
-            scores = backend.run_one(config, sample, controller)
-            rows.append({**sample.columns(), "controller": controller, **scores})
-    return rows
+    jobs = [(sample, controller) for sample in samples for controller in CONTROLLERS]
+    scores = backend.run_many(config, jobs, simulator)
+    return [{**sample.columns(), "controller": controller, **numbers}
+            for (sample, controller), numbers in zip(jobs, scores)]
 
 
 class Progress:
@@ -64,26 +62,27 @@ def _batches(samples: list[RunSample], workers: int) -> list[list[RunSample]]:
     return [samples[i:i + size] for i in range(0, len(samples), size)]
 
 
-def _local(config, batches, workers, progress) -> Iterable[tuple[int, list[dict]]]:
+def _local(config, batches, workers, progress, simulator) -> Iterable[tuple[int, list[dict]]]:
     if workers == 1:
         for index, batch in enumerate(batches):
-            rows = run_batch(config, batch)
+            rows = run_batch(config, batch, simulator)
             progress.advance(len(batch))
             yield index, rows
         return
     with concurrent.futures.ProcessPoolExecutor(max_workers=workers) as pool:
-        futures = {pool.submit(run_batch, config, batch): index
+        futures = {pool.submit(run_batch, config, batch, simulator): index
                    for index, batch in enumerate(batches)}
         for future in concurrent.futures.as_completed(futures):
             progress.advance(len(batches[futures[future]]))
             yield futures[future], future.result()
 
 
-def _dask(config, batches, address, progress) -> Iterable[tuple[int, list[dict]]]:
+def _dask(config, batches, address, progress, simulator) -> Iterable[tuple[int, list[dict]]]:
     from dask.distributed import Client, as_completed
 
     with Client(address) as client:
-        futures = [client.submit(run_batch, config, batch, pure=False, key=f"wmr-batch-{i}-"
+        futures = [client.submit(run_batch, config, batch, simulator, pure=False,
+                                 key=f"wmr-batch-{i}-"
                                  f"{batch[0].seed}") for i, batch in enumerate(batches)]
         order = {future.key: index for index, future in enumerate(futures)}
         for future in as_completed(futures):
@@ -95,8 +94,8 @@ def _dask(config, batches, address, progress) -> Iterable[tuple[int, list[dict]]
 
 def run_campaign(config: Config, runs: int, seed: int, ranges: Ranges = Ranges(),
                  workers: int | None = None, scheduler: str | None = None,
-                 progress: bool = True,
-                 seeds: list[int] | None = None) -> list[dict]:
+                 progress: bool = True, seeds: list[int] | None = None,
+                 simulator: str | None = None) -> list[dict]:
     """All runs.csv rows of a campaign, in run order (2 rows per run).
 
     Parameters
@@ -106,7 +105,9 @@ def run_campaign(config: Config, runs: int, seed: int, ranges: Ranges = Ranges()
     workers : local processes (default: all cores); ignored with ``scheduler``
     scheduler : address of a running Dask scheduler, e.g. ``tcp://host:8786``
     seeds : explicit run seeds instead of those derived from ``seed`` (replay)
+    simulator : name in :data:`campaign.backend.BACKENDS` (default: ``backend.BACKEND``)
     """
+    simulator = simulator or backend.BACKEND
     if seeds is None:
         seeds = run_seeds(seed, runs)
     samples = [draw(config, index, run_seed, ranges) for index, run_seed in enumerate(seeds)]
@@ -114,7 +115,7 @@ def run_campaign(config: Config, runs: int, seed: int, ranges: Ranges = Ranges()
     batches = _batches(samples, workers)
     bar = Progress(len(samples), progress)
     source: Callable = _dask if scheduler else _local
-    results = source(config, batches, scheduler if scheduler else workers, bar)
+    results = source(config, batches, scheduler if scheduler else workers, bar, simulator)
     ordered: list[list[dict] | None] = [None] * len(batches)
     for index, rows in results:
         ordered[index] = rows

@@ -59,9 +59,13 @@ def read_runs(path) -> list[dict]:
     return parsed
 
 
-def replay_command(config_path: str, seed: int, out: str) -> str:
-    return " ".join(["wmr-asmc", "sweep", "--config", shlex.quote(str(config_path)),
-                     "--replay", str(seed), "--out", shlex.quote(str(out))])
+def replay_command(config_path: str, seed: int, out: str, simulator: str) -> str:
+    """The command that re-runs one run (both controllers) from its seed alone."""
+    words = ["wmr-asmc", "sweep", "--config", shlex.quote(str(config_path)),
+             "--replay", str(seed), "--out", shlex.quote(str(out))]
+    if simulator != backend.BACKEND:
+        words += ["--backend", simulator]
+    return " ".join(words)
 
 
 def _percentiles(values: np.ndarray) -> dict[str, float | None]:
@@ -98,7 +102,7 @@ def summarise(rows: list[dict], *, config_path: str, seed: int, runs: int, out: 
             "finite": finite,
             "percentiles": {name: _percentiles(np.array([r[name] for r in kind_rows]))
                             for name in SUMMARY_METRICS},
-            "worst": _describe_worst(worst, config_path, out),
+            "worst": _describe_worst(worst, config_path, out, backend_name),
         }
     pairs = list(zip(by_controller["smc"], by_controller["asmc"]))
     comparison = {
@@ -129,7 +133,7 @@ def summarise(rows: list[dict], *, config_path: str, seed: int, runs: int, out: 
         },
         "controllers": controllers,
         "comparison": comparison,
-        "worst": {**_describe_worst(overall, config_path, out),
+        "worst": {**_describe_worst(overall, config_path, out, backend_name),
                   "controller": overall["controller"]},
     }
 
@@ -138,7 +142,7 @@ def _fraction(flags: list[bool]) -> float | None:
     return sum(flags) / len(flags) if flags else None
 
 
-def _describe_worst(row: dict, config_path: str, out: str) -> dict:
+def _describe_worst(row: dict, config_path: str, out: str, simulator: str) -> dict:
     return {
         "run": int(row["run"]),
         "seed": int(row["seed"]),
@@ -147,7 +151,7 @@ def _describe_worst(row: dict, config_path: str, out: str) -> dict:
                                  if math.isfinite(row["final_position_error"]) else None),
         "converged": bool(row["converged"] == 1.0),
         "replay": replay_command(config_path, int(row["seed"]),
-                                 f"{out}/replay_{int(row['seed'])}"),
+                                 f"{out}/replay_{int(row['seed'])}", simulator),
     }
 
 

@@ -181,3 +181,51 @@ def test_campaign_lyapunov_and_uncertainty_from_an_independent_formula():
         + (table["gamma2"] - star[1]) ** 2 / (2 * rho[1])
     assert scores["max_lyapunov"] == pytest.approx(v.max(), rel=1e-9)
     assert scores["gamma_star_1"] == pytest.approx(star[0], rel=1e-9)
+
+
+def test_campaign_c_backend_equals_python_backend_without_noise():
+    """The generated C simulator and the CasADi rollout: same run, same numbers."""
+    nominal = configuration.scenario("eight", preset="realistic").with_values(
+        scenario={"duration": 4.0})
+    base = sampling.draw(nominal, 0, sampling.run_seeds(9, 1)[0])
+    quiet = sampling.RunSample(**{**base.columns(), "position_noise": 0.0,
+                                  "heading_noise": 0.0, "velocity_noise": 0.0})
+    for kind in ("smc", "asmc"):
+        c_rows = backend.c_series(nominal, quiet, kind)
+        python_rows = backend.python_series(nominal, quiet, kind)
+        assert c_rows.shape == python_rows.shape
+        scale = np.maximum(1.0, np.abs(python_rows).max(axis=0))
+        assert np.all(np.abs(c_rows - python_rows).max(axis=0) <= 1e-9 * scale), kind
+
+
+def test_campaign_c_backend_noise_is_seeded():
+    nominal = configuration.scenario("eight", preset="realistic").with_values(
+        scenario={"duration": 1.0})
+    sample = sampling.draw(nominal, 0, sampling.run_seeds(9, 1)[0])
+    assert sample.position_noise > 0
+    first = backend.c_series(nominal, sample, "asmc")
+    assert np.array_equal(first, backend.c_series(nominal, sample, "asmc"))
+    other = sampling.RunSample(**{**sample.columns(), "noise_seed": sample.noise_seed + 1})
+    assert not np.array_equal(first, backend.c_series(nominal, other, "asmc"))
+    # The noise reaches the controller (its torques), not the true pose at t = 0.
+    quiet = sampling.RunSample(**{**sample.columns(), "position_noise": 0.0,
+                                  "heading_noise": 0.0, "velocity_noise": 0.0})
+    silent = backend.c_series(nominal, quiet, "asmc")
+    column = backend.SERIES_COLUMNS.index
+    assert first[0, column("x")] == silent[0, column("x")]
+    assert first[0, column("tau_r")] != silent[0, column("tau_r")]
+
+
+def test_campaign_batch_c_simulator_equals_thin_simulator_table():
+    """campaign_sim.c (streamed numbers) against the thin C simulator's table
+    post-processed in Python, with sensor noise: the same loop and generator."""
+    nominal = configuration.scenario("eight", preset="realistic").with_values(
+        scenario={"duration": 5.0})
+    jobs = [(sampling.draw(nominal, i, seed), kind)
+            for i, seed in enumerate(sampling.run_seeds(21, 3)) for kind in ("smc", "asmc")]
+    fast = backend.run_many(nominal, jobs, "c")
+    table = backend.run_many(nominal, jobs, "c-table")
+    for (sample, kind), mine, theirs in zip(jobs, fast, table):
+        assert sample.position_noise > 0
+        for name in backend.METRIC_COLUMNS:
+            assert mine[name] == pytest.approx(theirs[name], rel=1e-9, abs=1e-12), (kind, name)
