@@ -9,6 +9,8 @@ CasADi writes the C; this module only
 * marks every function parameter as used (CasADi's entry points take
   ``iw``, ``w`` and ``mem`` whether they need them or not, which
   ``-Wextra -Werror`` rejects);
+* writes CasADi's ``casadi_fmin``/``casadi_fmax`` as comparisons instead of
+  libm calls (:func:`inline_min_max`);
 * for the float build, rewrites the double math calls and literals CasADi
   still emits (``sin``, ``2.``) into their float forms (``sinf``, ``2.f``),
   so no double arithmetic is left.  A math function this module does not
@@ -24,7 +26,7 @@ from pathlib import Path
 import casadi as ca
 
 __all__ = ["PRECISIONS", "FLOAT_MATH", "banner", "compress", "function_sources",
-           "to_float", "mark_parameters_used"]
+           "to_float", "mark_parameters_used", "inline_min_max"]
 
 #: precision -> C type of casadi_real.  The directory generated/<precision>/.
 PRECISIONS = {"double": "double", "float": "float"}
@@ -122,11 +124,25 @@ def _casadi_code(function: ca.Function, precision: str) -> tuple[str, str]:
     return source, header
 
 
+def inline_min_max(source: str) -> str:
+    """CasADi's casadi_fmin/fmax call the C99 libm fmin/fmax, which are real calls
+    on x86-64 and on the Cortex-M4 (no instruction without -ffinite-math-only).
+    The comparison form below has the same C99 semantics (a NaN argument yields
+    the other one) and inlines to a few instructions; only the sign of an
+    fmax(-0, +0) may differ, which C99 leaves unspecified anyway."""
+    for name, test in (("fmax", ">"), ("fmin", "<")):
+        call = f"  return {name}(x, y);"
+        if source.count(call) > 1:
+            raise ValueError(f"codegen.emit: unexpected CasADi {name} template")
+        source = source.replace(call, f"  return (x {test} y || y != y) ? x : y;")
+    return source
+
+
 def function_sources(function: ca.Function, precision: str) -> dict[str, str]:
     """``{"<name>.c": text, "<name>.h": text}`` for one Function and precision."""
     name = function.name()
     source, header = _casadi_code(compress(function), precision)
-    source = mark_parameters_used(source)
+    source = inline_min_max(mark_parameters_used(source))
     if precision == "float":
         source = to_float(source, f"{name}.c")
         header = to_float(header, f"{name}.h")
