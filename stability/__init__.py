@@ -1,0 +1,12 @@
+"""Stability checks of the paper's Lyapunov claims and the sampled-data limit.
+
+``lyapunov`` (candidates and derivatives along the model's closed loop),
+``search`` (sampling + IPOPT worst case over a box), ``claims`` (each claim,
+its region and its ``holds_under``), ``reevaluate`` (second-path check of a
+point), ``sampled_data`` (linearised sampled loop, period limit, warning),
+``report`` / ``command`` (``wmr-asmc check``), ``readme`` (README table).
+Nothing is imported here, so ``wmr-asmc simulate`` pays only for what it uses.
+"""
+
+__all__ = ["lyapunov", "search", "claims", "reevaluate", "sampled_data", "report",
+           "command", "readme"]

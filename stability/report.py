@@ -84,6 +84,11 @@ def to_text(results: list[dict]) -> str:
             if "verdict" in held:
                 lines.append(f"{'':<24}  re-checked there: {held['verdict']}, worst "
                              f"{held['worst_value']:.6g} over {held['n_samples']} samples")
+            surface = held.get("on_surface_s_zero")
+            if surface:
+                lines.append(f"{'':<24}  on s = 0, Gamma* = {surface['gamma_star'][0]:g}: V' = "
+                             f"{surface['worst_value']:.6g} at "
+                             f"{_point(surface['worst_point'], 'theorem1')}")
     return "\n".join(lines)
 
 
@@ -101,6 +106,11 @@ def _evidence_cell(r: dict) -> str:
         text += f". **Holds under:** {held['condition']}"
         if "verdict" in held:
             text += f" (re-checked: {held['verdict']}, worst {held['worst_value']:.3g})"
+        surface = held.get("on_surface_s_zero")
+        if surface:
+            text += (f"; on s = 0 with Gamma* = {surface['gamma_star'][0]:g}, V' still reaches "
+                     f"{surface['worst_value']:.4g} at {_point(surface['worst_point'], 'theorem1')} "
+                     f"(re-evaluated {surface['reevaluated_value']:.4g})")
         for name, run in held.get("simulation", {}).items():
             text += (f"; {name} run: tail max error {run['tail_max_tracking_error']:.2g}, "
                      f"max abs s {run['tail_max_abs_s']:.2g}, Gamma_hat "

@@ -34,6 +34,8 @@ __all__ = ["Linearisation", "linearise", "spectral_radius", "max_sample_period",
            "control_rate_warning", "check_sampled_data"]
 
 PLANT_SIZE = len(names.PLANT_STATE)
+#: Mean |s_{k+1} - s_k| / eps above which a run chatters (converged runs: < 1e-3).
+CHATTER_STEP = 0.05
 
 
 @dataclass
@@ -238,8 +240,10 @@ def control_rate_warning(config: Config) -> str | None:
 def behaviour(run, epsilon: float) -> dict:
     """Summary of the last quarter of a run: converged, or diverged/chattering.
 
-    Chattering: s leaves the boundary layer again (max |s_i| >= eps) once the
-    reaching phase is over; converged: finite and inside the layer."""
+    Chattering: once the reaching phase is over, s leaves the boundary layer
+    again (max |s_i| >= eps) or swings from sample to sample by more than
+    ``CHATTER_STEP`` eps on average (an unstable sampled mode whose growth
+    the voltage limit caps inside the layer); converged: neither, and finite."""
     table = run.table
     count = len(table["t"])
     tail = slice(3 * count // 4, None)
@@ -251,7 +255,8 @@ def behaviour(run, epsilon: float) -> dict:
     return {"finite": finite, "tail_max_abs_s_over_eps": largest / epsilon,
             "tail_mean_abs_s_step_over_eps": float(np.mean(steps)) / epsilon if finite else math.inf,
             "tail_max_position_error": float(np.max(error)) if finite else math.inf,
-            "verdict": "converges" if finite and largest < epsilon else "diverges or chatters"}
+            "verdict": ("converges" if finite and largest < epsilon
+                        and np.mean(steps) < CHATTER_STEP * epsilon else "diverges or chatters")}
 
 
 def confirmation_config(config: Config, period: float, gamma, duration: float = 10.0) -> Config:

@@ -23,7 +23,7 @@ __all__ = ["Box", "Worst", "maximise", "evaluate"]
 
 #: Silent IPOPT; exact Hessian (CasADi differentiates through the law's kinks).
 IPOPT_OPTIONS = {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
-                 "ipopt.max_iter": 300, "ipopt.tol": 1e-12, "error_on_fail": False}
+                 "ipopt.max_iter": 80, "ipopt.tol": 1e-12, "error_on_fail": False}
 
 
 @dataclass(frozen=True)
