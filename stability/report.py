@@ -82,8 +82,10 @@ def to_text(results: list[dict]) -> str:
         if held:
             lines.append(f"{'':<24}holds under: {held['condition']}")
             if "verdict" in held:
+                over = (f"over {held['n_samples']} samples" if held["n_samples"]
+                        else "(spectral radius at 0.99 x the limit)")
                 lines.append(f"{'':<24}  re-checked there: {held['verdict']}, worst "
-                             f"{held['worst_value']:.6g} over {held['n_samples']} samples")
+                             f"{held['worst_value']:.6g} {over}")
             surface = held.get("on_surface_s_zero")
             if surface:
                 lines.append(f"{'':<24}  on s = 0, Gamma* = {surface['gamma_star'][0]:g}: V' = "

@@ -312,7 +312,7 @@ def check_sampled_data(config: Config, settled=None) -> dict:
             for k, v in checks.items())
     if not predicted:
         evidence += " (NOT as predicted)"
-    return {"claim": "sampled_data",
+    result = {"claim": "sampled_data",
             "statement": "the sampled controller (z_{k+1} = z_k + T_s dz/dt, voltage held) "
                          "is stable: spectral radius < 1 at the configured period",
             "verdict": verdict, "worst_value": radius,
@@ -324,3 +324,10 @@ def check_sampled_data(config: Config, settled=None) -> dict:
             "closed_form_one_channel": 2 * epsilon / max(gain),
             "continuous_eigenvalues_max_real": float(np.max(lin.continuous_eigenvalues().real)),
             "confirmation": checks, "evidence": evidence}
+    if verdict == "FAIL" and radius >= 1.0 and limit > 0:
+        result["holds_under"] = {
+            "condition": f"T_s < {limit:.5g} s, i.e. sim.control_rate > {1 / limit:.5g} Hz "
+                         f"(with Gamma = {[round(g, 4) for g in gain]})",
+            "max_sample_period": limit, "verdict": "PASS",
+            "worst_value": spectral_radius(lin, 0.99 * limit), "n_samples": 0}
+    return result

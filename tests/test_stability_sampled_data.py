@@ -66,3 +66,15 @@ def test_stability_sampled_data_unbounded_gamma_warning_names_critical_gain():
     assert message is not None and "gamma_max" in message
     critical = sampled_data.critical_gain(config, 0.01)
     assert critical == pytest.approx(2 * config.sliding.epsilon / 0.01, rel=0.05)
+
+
+def test_stability_sampled_data_check_fails_for_too_slow_configured_rate(smc):
+    limit = sampled_data.max_sample_period(smc)
+    slow = smc.with_values(sim={"control_rate": 100.0, "dt": 0.001})
+    assert 0.01 > limit
+    result = sampled_data.check_sampled_data(slow)
+    assert result["verdict"] == "FAIL"
+    assert result["worst_value"] > 1.0
+    assert result["holds_under"]["max_sample_period"] == pytest.approx(limit, rel=1e-6)
+    assert result["confirmation"]["0.9"]["verdict"] == "converges"
+    assert result["confirmation"]["1.1"]["verdict"] != "converges"
