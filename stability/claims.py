@@ -150,7 +150,9 @@ class _Checker:
         verdict = "FAIL" if failing else "PASS"
         point = worst.named_point()
         again = reevaluate.value(self.config, objective.claim, point, objective.gamma_star)
-        region = {"box": objectives[0].box.describe(), **region_notes}
+        region = {"box": objectives[0].box.describe(),
+                  "gains": "configured (model.config); voltage_limit = 0: the paper's claims "
+                           "assume an unsaturated actuator", **region_notes}
         if len(objectives) > 1:
             region["objectives"] = {o.label: o.box.describe() for o in objectives
                                     if o.box != objectives[0].box}
