@@ -78,9 +78,12 @@ def _percentiles(values: np.ndarray) -> dict[str, float | None]:
 
 
 def _worst(rows: list[dict]) -> dict:
-    """The row with the largest MSE; a non-finite run is worse than any finite one."""
+    """The row with the largest final-window position error; a non-finite run is
+    worse than any finite one.  (Not the MSE: that mostly measures the sampled
+    start offset, which every controller pays in its first seconds.)"""
     def badness(row):
-        return math.inf if not row["finite"] or not math.isfinite(row["mse"]) else row["mse"]
+        error = row["final_position_error"]
+        return math.inf if not row["finite"] or not math.isfinite(error) else error
     return max(rows, key=badness)
 
 
@@ -129,7 +132,8 @@ def summarise(rows: list[dict], *, config_path: str, seed: int, runs: int, out: 
                             "Gamma*_i)^2/(2 rho_i) (ASMC; SMC: s's/2), Gamma*_i = max over "
                             "the run of |delta_i|, delta = (E_true - E_nominal) tau + tau_d",
             "max_gamma": "max over samples and channels of Gamma_hat_i (SMC: K)",
-            "worst": "largest mse (the paper's mean error norm); a non-finite run is worst",
+            "worst": "largest final_position_error (max position error over the final "
+                     "window); a non-finite run is worst",
         },
         "controllers": controllers,
         "comparison": comparison,

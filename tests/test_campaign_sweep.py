@@ -71,7 +71,7 @@ def test_campaign_sweep_writes_expected_columns_and_summary(local_sweep):
         assert entry["percentiles"]["mse"]["p50"] == pytest.approx(np.median(mse))
         assert entry["percentiles"]["mse"]["max"] == mse.max()
     worst = summary["worst"]
-    worst_row = max(rows, key=lambda r: r["mse"])
+    worst_row = max(rows, key=lambda r: r["final_position_error"] if r["finite"] else np.inf)
     assert (worst["seed"], worst["controller"]) == (worst_row["seed"], worst_row["controller"])
     assert f"--replay {worst_row['seed']}" in worst["replay"]
     assert "converged" in summary["definitions"] and "max_lyapunov" in summary["definitions"]
