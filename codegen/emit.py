@@ -26,7 +26,8 @@ from pathlib import Path
 import casadi as ca
 
 __all__ = ["PRECISIONS", "FLOAT_MATH", "banner", "compress", "function_sources",
-           "to_float", "mark_parameters_used", "inline_min_max"]
+           "to_float", "mark_parameters_used", "inline_min_max",
+           "use_arguments_directly"]
 
 #: precision -> C type of casadi_real.  The directory generated/<precision>/.
 PRECISIONS = {"double": "double", "float": "float"}
@@ -138,11 +139,29 @@ def inline_min_max(source: str) -> str:
     return source
 
 
+_INPUT_READ = re.compile(r"arg\[(\d+)\]\? arg\[\1\]\[(\d+)\] : 0")
+_OUTPUT_WRITE = re.compile(r"if \(res\[(\d+)\]!=0\) (res\[\1\]\[\d+\]=)")
+
+
+def use_arguments_directly(source: str) -> str:
+    """``arg[i]? arg[i][j] : 0`` -> ``arg[i][j]``, ``if (res[i]!=0) res[i][j]=`` -> ``res[i][j]=``.
+
+    CasADi lets a caller pass NULL for an input it means as zero or an output
+    it does not want, and tests the pointer at every access.  Those tests
+    split the body into many basic blocks, which, besides their own cost,
+    keep gcc from pairing sin and cos of one angle into one sincos call.
+    Every caller here (typed API, C simulator, tests) passes every argument,
+    so the generated entry points require all pointers non-NULL (stated in
+    generated/README.md); the typed API is the interface that checks.
+    """
+    return _OUTPUT_WRITE.sub(r"\2", _INPUT_READ.sub(r"arg[\1][\2]", source))
+
+
 def function_sources(function: ca.Function, precision: str) -> dict[str, str]:
     """``{"<name>.c": text, "<name>.h": text}`` for one Function and precision."""
     name = function.name()
     source, header = _casadi_code(compress(function), precision)
-    source = inline_min_max(mark_parameters_used(source))
+    source = use_arguments_directly(inline_min_max(mark_parameters_used(source)))
     if precision == "float":
         source = to_float(source, f"{name}.c")
         header = to_float(header, f"{name}.h")

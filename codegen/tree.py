@@ -67,7 +67,11 @@ fails (with a diff) when this directory is not what the model gives.
   - `wmr_<function>.c/.h`: one file per Function of `model.functions.build_all()`,
     named after it, raw CasADi API (`wmr_x(arg, res, iw, w, mem)`, sizes
     `wmr_x_SZ_ARG`/`_SZ_RES`/`_SZ_IW`/`_SZ_W`, caller-owned arrays; no static
-    mutable state).
+    mutable state). Unlike plain CasADi output, every `arg[i]` and `res[i]`
+    must be a valid pointer: the NULL tests at each access are removed
+    (`codegen.emit.use_arguments_directly`) because they cost the step about
+    20 % and kept gcc from pairing sin/cos into sincos. The typed API is the
+    checked interface.
   - `wmr_controller.c/.h`, `wmr_smc_controller.c/.h`, `wmr_asmc_controller.c/.h`:
     the typed controller API (init/step/reset, int status, fault guard). To use
     the float ASMC controller compile `float/wmr_asmc_controller.c`,

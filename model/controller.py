@@ -91,7 +91,8 @@ def control_law(kind: str, pose, velocity, reference, state, parameters) -> dict
     dict with ``torque`` (2) [N m] applied after saturation, ``voltage`` (2) [V],
     ``state_rate`` (4) dz/dt after anti-windup and bounds, ``surface`` s (2),
     ``velocity_error`` e_c (2), ``tracking_error`` q_e (3, theta_e wrapped),
-    ``saturated`` (1: any voltage clipped).
+    ``saturated`` (1: any voltage clipped), ``update_rate`` (4) dz/dt after
+    anti-windup but before the bounds, which :func:`sampled_update` applies.
     """
     if kind not in CONTROLLERS:
         raise ValueError(f"kind = {kind!r}: must be one of {CONTROLLERS}")
@@ -115,26 +116,27 @@ def control_law(kind: str, pose, velocity, reference, state, parameters) -> dict
     else:
         gain = ca.vertcat(p["switching_gain_1"], p["switching_gain_2"])       # (28)
         gamma_rate = ca.SX.zeros(2)
-    nominal = robot.input_matrix(p["mass"], p["inertia"], p["wheel_separation"],
-                                 p["wheel_radius"])
-    torque = ca.mtimes(ca.inv(nominal),
-                       commanded_rate + p["beta"] * velocity_error + gain * switching)
+    inverse = robot.input_matrix_inverse(p["mass"], p["inertia"], p["wheel_separation"],
+                                         p["wheel_radius"])
+    torque = ca.mtimes(inverse, commanded_rate + p["beta"] * velocity_error + gain * switching)
 
     wheel_speed = robot.wheel_speeds(velocity, p["wheel_separation"], p["wheel_radius"])
     demanded = motor.voltage_from_torque(torque, wheel_speed, *motor_constants)   # (48)
-    voltage = motor.saturate_voltage(demanded, p["voltage_limit"])
-    limit = p["voltage_limit"]
-    saturated = ca.logic_and(limit > 0, ca.logic_or(ca.fabs(demanded[0]) > limit,
-                                                    ca.fabs(demanded[1]) > limit))
-    applied = ca.if_else(saturated,
-                         motor.torque_from_voltage(voltage, wheel_speed, *motor_constants),
-                         torque)
+    limit = motor.effective_limit(p["voltage_limit"])
+    voltage = ca.fmin(ca.fmax(demanded, -limit), limit)
+    saturated = ca.logic_or(ca.fabs(demanded[0]) > limit, ca.fabs(demanded[1]) > limit)
+    # The forward model at the clipped voltage, written as a correction of the
+    # commanded torque: exactly that torque when nothing is clipped.
+    motor_gain = p["gear_ratio"] * p["torque_constant"] / p["armature_resistance"]
+    applied = torque + motor_gain * (voltage - demanded)
 
-    frozen = ca.logic_and(p["anti_windup"] > 0, saturated)
-    integral_rate = ca.if_else(frozen, ca.SX.zeros(2), velocity_error)
-    gamma_rate = ca.if_else(frozen, ca.SX.zeros(2), gamma_rate)
+    # Conditional integration: a 0/1 factor rather than a choice per element.
+    running = ca.if_else(ca.logic_and(p["anti_windup"] > 0, saturated), 0, 1)
+    integral_rate = running * velocity_error
+    gamma_rate = running * gamma_rate
     integral_limit = (p["integral_limit_1"], p["integral_limit_2"])
     gamma_max = (p["gamma_max_1"], p["gamma_max_2"])
+    update_rate = ca.vertcat(integral_rate, gamma_rate)
     integral_rate = ca.vertcat(*[_hold_inside(integral_rate[i], integral[i], integral_limit[i])
                                  for i in range(2)])
     gamma_rate = ca.vertcat(*[_hold_below(gamma_rate[i], gamma[i], gamma_max[i])
@@ -143,6 +145,7 @@ def control_law(kind: str, pose, velocity, reference, state, parameters) -> dict
         "torque": applied,
         "voltage": voltage,
         "state_rate": ca.vertcat(integral_rate, gamma_rate),
+        "update_rate": update_rate,
         "surface": surface,
         "velocity_error": velocity_error,
         "tracking_error": ca.vertcat(error[0], error[1], tracking.wrap_angle(error[2])),
@@ -150,14 +153,19 @@ def control_law(kind: str, pose, velocity, reference, state, parameters) -> dict
     }
 
 
-def sampled_update(state, state_rate, parameters) -> ca.SX:
-    """z_{k+1} = z_k + T_s dz/dt, then the bounds applied exactly (firmware form)."""
+def sampled_update(state, update_rate, parameters) -> ca.SX:
+    """z_{k+1} = z_k + T_s dz/dt, then the bounds applied exactly (firmware form).
+
+    ``update_rate`` is the law's rate before the bounds: clamping the advanced
+    state gives the same z_{k+1} as zeroing the rate at a bound first, since a
+    state at or past its bound and pushed outward ends on the bound either way.
+    """
     p = unpack(parameters, names.CONTROLLER_PARAMETERS)
-    advanced = state + p["sample_period"] * state_rate
+    advanced = state + p["sample_period"] * update_rate
     parts = []
     for i, bound in enumerate((p["integral_limit_1"], p["integral_limit_2"])):
-        clipped = ca.fmin(ca.fmax(advanced[i], -bound), bound)
-        parts.append(ca.if_else(bound > 0, clipped, advanced[i]))
+        limit = motor.effective_limit(bound)
+        parts.append(ca.fmin(ca.fmax(advanced[i], -limit), limit))
     for i, bound in enumerate((p["gamma_max_1"], p["gamma_max_2"])):
-        parts.append(ca.if_else(bound > 0, ca.fmin(advanced[2 + i], bound), advanced[2 + i]))
+        parts.append(ca.fmin(advanced[2 + i], motor.effective_limit(bound)))
     return ca.vertcat(*parts)

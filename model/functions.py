@@ -125,7 +125,7 @@ def controller_step(kind: str) -> ca.Function:
     """``wmr_<kind>_step``: one firmware sample (outputs, then z advanced by T_s)."""
     inputs = _law_inputs()
     law = controller.control_law(kind, *inputs)
-    law["state_next"] = controller.sampled_update(inputs[3], law["state_rate"], inputs[4])
+    law["state_next"] = controller.sampled_update(inputs[3], law["update_rate"], inputs[4])
     return ca.Function(f"wmr_{kind}_step", inputs, [law[n] for n in STEP_OUTPUTS],
                        _LAW_INPUT_NAMES, STEP_OUTPUTS)
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import casadi as ca
 
-__all__ = ["voltage_from_torque", "torque_from_voltage", "saturate_voltage"]
+__all__ = ["voltage_from_torque", "torque_from_voltage", "effective_limit", "saturate_voltage"]
 
 
 def voltage_from_torque(torque, wheel_speed, armature_resistance, torque_constant,
@@ -21,7 +21,15 @@ def torque_from_voltage(voltage, wheel_speed, armature_resistance, torque_consta
         * (voltage - back_emf_constant * gear_ratio * wheel_speed)
 
 
+def effective_limit(bound):
+    """A bound where 0 means none: the bound itself, or +inf.
+
+    Clipping to +-inf is exact, so one scalar choice on the parameter replaces
+    a choice per clipped element."""
+    return ca.if_else(bound > 0, bound, ca.inf)
+
+
 def saturate_voltage(voltage, voltage_limit):
     """Clip to +-V_max element-wise; ``voltage_limit = 0`` means no limit."""
-    clipped = ca.fmin(ca.fmax(voltage, -voltage_limit), voltage_limit)
-    return ca.if_else(voltage_limit > 0, clipped, voltage)
+    limit = effective_limit(voltage_limit)
+    return ca.fmin(ca.fmax(voltage, -limit), limit)

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import casadi as ca
 
-__all__ = ["kinematics", "wheel_speeds", "input_matrix", "disturbance", "payload_scale"]
+__all__ = ["kinematics", "wheel_speeds", "input_matrix", "input_matrix_inverse", "disturbance",
+           "payload_scale"]
 
 
 def kinematics(theta: ca.SX, velocity: ca.SX) -> ca.SX:
@@ -25,6 +26,17 @@ def input_matrix(mass, inertia, wheel_separation, wheel_radius) -> ca.SX:
     linear = 1 / (mass * wheel_radius)
     angular = half / (inertia * wheel_radius)
     return ca.vertcat(ca.horzcat(linear, linear), ca.horzcat(angular, -angular))
+
+
+def input_matrix_inverse(mass, inertia, wheel_separation, wheel_radius) -> ca.SX:
+    """E^-1 of (11) in closed form: [[m r/2, I r/(2R)], [m r/2, -I r/(2R)]].
+
+    Written out because ``casadi.inv`` of the symbolic 2x2 divides by its
+    determinant, which costs the generated step five divisions for two.
+    """
+    linear = mass * wheel_radius / 2
+    angular = inertia * wheel_radius / wheel_separation
+    return ca.vertcat(ca.horzcat(linear, angular), ca.horzcat(linear, -angular))
 
 
 def disturbance(t: ca.SX, amplitude, frequency) -> ca.SX:

@@ -34,13 +34,14 @@ def test_codegen_check_fails_on_a_hand_edit_and_passes_after_regeneration(tmp_pa
     shutil.copytree(tree.GENERATED, copy)
     edited = copy / "float" / "wmr_asmc_step.c"
     text = edited.read_text()
-    assert "a00=0.f;" in text
-    edited.write_text(text.replace("a00=0.f;", "a00=1.f;", 1))
+    # the first assignment of the body, whatever the model makes it
+    line = next(row for row in text.split("\n") if row.startswith("  a") and row.endswith(";"))
+    edited.write_text(text.replace(line, line[:-1] + " + 1.f;", 1))
     done = run_codegen("--check", "--output", copy)
     assert done.returncode == 1
     # A unified diff of the edited file, and the command that fixes it.
     assert "--- generated/float/wmr_asmc_step.c (on disk)" in done.stdout
-    assert "-  a00=1.f;" in done.stdout and "+  a00=0.f;" in done.stdout
+    assert f"-{line[:-1]} + 1.f;" in done.stdout and f"+{line}" in done.stdout
     assert f"python -m codegen --output {copy}" in done.stderr
     assert run_codegen("--output", copy).returncode == 0
     done = run_codegen("--check", "--output", copy)

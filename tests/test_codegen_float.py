@@ -21,10 +21,12 @@ def test_codegen_float_host_objects_call_no_double_math(sources, tmp_path):
     objects = build.compile_objects(sources, tmp_path, "float")
     needed = build.undefined_symbols(objects)
     assert needed & DOUBLE_LIBM == set()
-    assert {"sinf", "cosf", "atan2f"} <= needed        # the float forms are what is called
+    # the float forms are what is called (gcc pairs sinf/cosf of one angle into sincosf)
+    assert "atan2f" in needed and ({"sinf", "cosf"} <= needed or "sincosf" in needed)
     # And the double build does call the double forms (the check can see them).
     double_objects = build.compile_objects(build.function_sources("double"), tmp_path, "double")
-    assert {"sin", "cos", "atan2"} <= build.undefined_symbols(double_objects)
+    called = build.undefined_symbols(double_objects)
+    assert "atan2" in called and ({"sin", "cos"} <= called or "sincos" in called)
 
 
 def test_codegen_float_cortex_m4_objects_have_no_double_arithmetic(sources, tmp_path):

@@ -75,7 +75,8 @@ def test_hardening_safe_step_valid_input_matches_raw_function(steps, kind):
         assert np.array_equal(result.outputs[name], np.asarray(value).ravel()), name
     assert np.array_equal(result.next_state, np.asarray(raw[2]).ravel())
     # Without the guard a NaN speed reaches the driver: with saturation off it
-    # comes out as NaN, with saturation on fmin/fmax turn it into full +-V_max.
+    # comes out non-finite (the clip to +-inf turns NaN into -inf), with
+    # saturation on fmin/fmax turn it into full +-V_max.
     poisoned = dict(inputs, velocity=np.array([np.nan, 0.0]))
     raw_voltage = np.asarray(functions.controller_step(kind)(
         *(poisoned[name] for name in INPUT_NAMES))[1]).ravel()
@@ -83,7 +84,7 @@ def test_hardening_safe_step_valid_input_matches_raw_function(steps, kind):
     paper = dict(nominal_inputs("paper"), velocity=np.array([np.nan, 0.0]))
     raw_voltage = np.asarray(functions.controller_step(kind)(
         *(paper[name] for name in INPUT_NAMES))[1]).ravel()
-    assert np.isnan(raw_voltage).any()
+    assert not np.isfinite(raw_voltage).all()
     guarded = steps[kind](*(poisoned[name] for name in INPUT_NAMES))
     assert_safe(guarded, poisoned["state"])
 

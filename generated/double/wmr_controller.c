@@ -68,20 +68,23 @@ static const wmr_limit wmr_limits_parameters[WMR_NP_CONTROLLER] = {
     {0.0, 100000000.0, 1}, /* sample_period */
 };
 
-/* 0: inside, 1: out of range, 2: not finite. */
+/* 0: inside, 1: out of range, 2: not finite.  One comparison pair passes
+ * every good value (NaN fails every comparison), so only a failing element
+ * pays for the classification: the guard runs every sample. */
 static int wmr_check_vector(const double *values, const wmr_limit *limits, int count)
 {
     int index, out_of_range = 0;
     for (index = 0; index < count; ++index) {
-        double value = values[index];
-        int too_low;
+        const double value = values[index];
+        const int above_low = limits[index].low_open ? value > limits[index].low
+                                                     : value >= limits[index].low;
+        if (above_low && value <= limits[index].high) {
+            continue;
+        }
         if (!isfinite(value)) {
             return 2;
         }
-        too_low = limits[index].low_open ? value <= limits[index].low : value < limits[index].low;
-        if (too_low || value > limits[index].high) {
-            out_of_range = 1;
-        }
+        out_of_range = 1;
     }
     return out_of_range;
 }

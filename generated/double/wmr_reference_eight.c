@@ -78,14 +78,14 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   casadi_real a12, a13, a14;
   a00=5.;
   a01=1.0471975511965977e-01;
-  a02=arg[0]? arg[0][0] : 0;
+  a02=arg[0][0];
   a02=(a01*a02);
   a03=sin(a02);
   a00=(a00*a03);
-  if (res[0]!=0) res[0][0]=a00;
+  res[0][0]=a00;
   a02=cos(a02);
   a04=(a00*a02);
-  if (res[0]!=0) res[0][1]=a04;
+  res[0][1]=a04;
   a04=5.2359877559829882e-01;
   a04=(a04*a02);
   a05=(a02*a04);
@@ -93,12 +93,12 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a06=(a00*a01);
   a05=(a05-a06);
   a06=atan2(a05,a04);
-  if (res[0]!=0) res[0][2]=a06;
+  res[0][2]=a06;
   a06=casadi_sq(a04);
   a07=casadi_sq(a05);
   a06=(a06+a07);
   a07=sqrt(a06);
-  if (res[0]!=0) res[0][3]=a07;
+  res[0][3]=a07;
   a08=5.4831135561607534e-02;
   a08=(a08*a03);
   a09=(a05*a08);
@@ -114,7 +114,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a11=(a04*a10);
   a09=(a09-a11);
   a09=(a09/a06);
-  if (res[0]!=0) res[0][4]=a09;
+  res[0][4]=a09;
   a11=1.0471975511965976e+00;
   a11=(a11*a02);
   a11=(a11*a08);
@@ -124,7 +124,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a07=(2.*a07);
   a07=(a11/a07);
   a07=(-a07);
-  if (res[0]!=0) res[0][5]=a07;
+  res[0][5]=a07;
   a07=5.7419030889444096e-03;
   a07=(a07*a02);
   a05=(a05*a07);
@@ -152,7 +152,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a09=(a09/a06);
   a09=(a09*a11);
   a05=(a05+a09);
-  if (res[0]!=0) res[0][6]=a05;
+  res[0][6]=a05;
   return 0;
 }
 

@@ -70,26 +70,26 @@ static const casadi_int casadi_s0[3] = {3, 1, 1};
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real a0, a1, a2, a3, a4, a5, a6;
-  a0=arg[0]? arg[0][2] : 0;
+  a0=arg[0][2];
   a1=cos(a0);
-  a2=arg[1]? arg[1][0] : 0;
-  a3=arg[0]? arg[0][0] : 0;
+  a2=arg[1][0];
+  a3=arg[0][0];
   a2=(a2-a3);
   a3=(a1*a2);
   a4=sin(a0);
-  a5=arg[1]? arg[1][1] : 0;
-  a6=arg[0]? arg[0][1] : 0;
+  a5=arg[1][1];
+  a6=arg[0][1];
   a5=(a5-a6);
   a6=(a4*a5);
   a3=(a3+a6);
-  if (res[0]!=0) res[0][0]=a3;
+  res[0][0]=a3;
   a1=(a1*a5);
   a4=(a4*a2);
   a1=(a1-a4);
-  if (res[0]!=0) res[0][1]=a1;
-  a1=arg[1]? arg[1][2] : 0;
+  res[0][1]=a1;
+  a1=arg[1][2];
   a1=(a1-a0);
-  if (res[0]!=0) res[0][2]=a1;
+  res[0][2]=a1;
   return 0;
 }
 

@@ -73,21 +73,21 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13;
-  a00=arg[2]? arg[2][1] : 0;
-  a01=arg[0]? arg[0][1] : 0;
+  a00=arg[2][1];
+  a01=arg[0][1];
   a00=(a00-a01);
-  a01=arg[0]? arg[0][2] : 0;
+  a01=arg[0][2];
   a02=cosf(a01);
-  a03=arg[1]? arg[1][1] : 0;
+  a03=arg[1][1];
   a04=(a02*a03);
   a05=(a00*a04);
   a01=sinf(a01);
-  a06=arg[1]? arg[1][0] : 0;
+  a06=arg[1][0];
   a07=(a01*a06);
   a08=(a01*a07);
   a05=(a05-a08);
-  a08=arg[2]? arg[2][0] : 0;
-  a09=arg[0]? arg[0][0] : 0;
+  a08=arg[2][0];
+  a09=arg[0][0];
   a08=(a08-a09);
   a09=(a01*a03);
   a10=(a08*a09);
@@ -95,9 +95,9 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a11=(a02*a06);
   a10=(a10+a11);
   a05=(a05-a10);
-  a10=arg[2]? arg[2][2] : 0;
+  a10=arg[2][2];
   a11=cosf(a10);
-  a12=arg[3]? arg[3][0] : 0;
+  a12=arg[3][0];
   a11=(a11*a12);
   a13=(a02*a11);
   a10=sinf(a10);
@@ -105,7 +105,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a12=(a01*a10);
   a13=(a13+a12);
   a05=(a05+a13);
-  if (res[0]!=0) res[0][0]=a05;
+  res[0][0]=a05;
   a10=(a02*a10);
   a11=(a01*a11);
   a10=(a10-a11);
@@ -117,10 +117,10 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a08=(a08-a01);
   a00=(a00+a08);
   a10=(a10-a00);
-  if (res[0]!=0) res[0][1]=a10;
-  a10=arg[3]? arg[3][1] : 0;
+  res[0][1]=a10;
+  a10=arg[3][1];
   a10=(a10-a03);
-  if (res[0]!=0) res[0][2]=a10;
+  res[0][2]=a10;
   return 0;
 }
 

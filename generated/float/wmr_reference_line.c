@@ -73,18 +73,18 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real a0, a1;
   a0=1.f;
-  if (res[0]!=0) res[0][0]=a0;
+  res[0][0]=a0;
   a0=2.5000000000000000e-01f;
-  a1=arg[0]? arg[0][0] : 0;
+  a1=arg[0][0];
   a1=(a0*a1);
-  if (res[0]!=0) res[0][1]=a1;
+  res[0][1]=a1;
   a1=1.5707963267948966e+00f;
-  if (res[0]!=0) res[0][2]=a1;
-  if (res[0]!=0) res[0][3]=a0;
+  res[0][2]=a1;
+  res[0][3]=a0;
   a0=0.f;
-  if (res[0]!=0) res[0][4]=a0;
-  if (res[0]!=0) res[0][5]=a0;
-  if (res[0]!=0) res[0][6]=a0;
+  res[0][4]=a0;
+  res[0][5]=a0;
+  res[0][6]=a0;
   return 0;
 }
 

@@ -72,19 +72,19 @@ static const casadi_int casadi_s1[3] = {1, 1, 1};
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real a0, a1, a2, a3;
-  a0=arg[0]? arg[0][0] : 0;
-  a1=arg[1]? arg[1][0] : 0;
+  a0=arg[0][0];
+  a1=arg[1][0];
   a2=2.f;
   a1=(a1/a2);
-  a2=arg[0]? arg[0][1] : 0;
+  a2=arg[0][1];
   a1=(a1*a2);
   a2=(a0+a1);
-  a3=arg[2]? arg[2][0] : 0;
+  a3=arg[2][0];
   a2=(a2/a3);
-  if (res[0]!=0) res[0][0]=a2;
+  res[0][0]=a2;
   a0=(a0-a1);
   a0=(a0/a3);
-  if (res[0]!=0) res[0][1]=a0;
+  res[0][1]=a0;
   return 0;
 }
 
