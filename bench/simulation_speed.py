@@ -9,15 +9,19 @@ they integrate the same closed loop.
 
     .venv/bin/python bench/simulation_speed.py [--controller smc|asmc] [--repeat N]
 
-``sim.simulate`` is timed as a user calls it (building the CasADi Functions
-included), best of ``--repeat`` calls; the time spent building is printed
-separately.  The numpy loop is timed once (it takes seconds).
+``sim.simulate`` is timed as a user calls it, in a fresh process (building
+the CasADi Functions included) with the compile cache of sim/compiled.py warm;
+the first run ever, which also compiles the step, and repeated calls in one
+process are printed beside it.  The numpy loop is timed once (it takes seconds).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -33,6 +37,25 @@ from sim import simulate as simulation  # noqa: E402
 TARGET = 50.0
 
 
+_TIMED = """
+import time, sys
+from model import config
+from sim.simulate import simulate
+cfg = config.scenario("eight", sys.argv[1])
+start = time.perf_counter()
+simulate(cfg)
+print(time.perf_counter() - start)
+"""
+
+
+def fresh_process_time(controller: str, cache: str) -> float:
+    """Seconds of one ``simulate`` call in a new interpreter (imports excluded)."""
+    done = subprocess.run([sys.executable, "-c", _TIMED, controller], check=True,
+                          capture_output=True, text=True,
+                          env=dict(os.environ, WMR_ASMC_CACHE=cache))
+    return float(done.stdout.strip().splitlines()[-1])
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--controller", choices=("smc", "asmc"), default="asmc")
@@ -44,15 +67,16 @@ def main(argv: list[str] | None = None) -> int:
     print(f"eight, {args.controller}, preset {config.preset}: {config.scenario.duration:g} s "
           f"at dt = {config.sim.dt:g} s = {steps} RK4 steps")
 
-    start = time.perf_counter()
-    simulation.sample_step(config).mapaccum(simulation.CHUNK)
-    build = time.perf_counter() - start
+    # As a user meets it: a fresh process, once with an empty compile cache
+    # (the step is generated and compiled) and once with it warm.
+    with tempfile.TemporaryDirectory() as cache:
+        compiling = fresh_process_time(args.controller, cache)
+        casadi = fresh_process_time(args.controller, cache)
     casadi_times = []
     for _ in range(max(1, args.repeat)):
         start = time.perf_counter()
         run = simulation.simulate(config)
         casadi_times.append(time.perf_counter() - start)
-    casadi = min(casadi_times)
 
     start = time.perf_counter()
     states = numpy_baseline.rollout(config)
@@ -62,9 +86,9 @@ def main(argv: list[str] | None = None) -> int:
     final_difference = np.abs(states[-1] - casadi_states)
     trajectory_difference = np.abs(states[:, :5] - run.data[:, 1:6]).max()
 
-    print(f"  sim.simulate (CasADi mapaccum): {casadi:8.3f} s  (best of {len(casadi_times)}: "
-          + ", ".join(f"{t:.3f}" for t in casadi_times) + f"; building one step + "
-          f"mapaccum({simulation.CHUNK}) alone: {build:.3f} s)")
+    print(f"  sim.simulate, fresh process   : {casadi:8.3f} s  (compile cache warm; first run ever, "
+          f"compiling the step: {compiling:.3f} s; again in the same process, best of "
+          f"{len(casadi_times)}: {min(casadi_times):.3f} s)")
     print(f"  numpy RK4 loop                : {numpy_time:8.3f} s  "
           f"({1e6 * numpy_time / steps:.1f} us/step)")
     ratio = numpy_time / casadi

@@ -11,7 +11,8 @@ import math
 
 import casadi as ca
 
-__all__ = ["from_position", "line", "eight", "from_expressions", "build", "LINE", "EIGHT"]
+__all__ = ["from_position", "line", "eight", "from_expressions", "build", "build_named", "LINE",
+           "EIGHT"]
 
 #: Spec section 6: straight line x_r = 1, y_r = 0.25 t.
 LINE = {"x0": 1.0, "speed": 0.25, "heading": math.pi / 2}
@@ -86,10 +87,14 @@ def from_expressions(x_text: str, y_text: str,
 
 def build(config) -> ca.Function:
     """The reference Function a :class:`model.parameters.Config` asks for."""
-    trajectory = config.scenario.trajectory
+    return build_named(config.scenario.trajectory, config.reference.x, config.reference.y)
+
+
+def build_named(trajectory: str, x_text: str = "", y_text: str = "") -> ca.Function:
+    """``line``, ``eight``, or ``expression`` from the texts of x_r(t), y_r(t)."""
     if trajectory == "line":
         return line()
     if trajectory == "eight":
         return eight()
-    return from_expressions(config.reference.x, config.reference.y)
+    return from_expressions(x_text, y_text)
 

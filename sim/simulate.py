@@ -10,13 +10,17 @@ Two modes (spec section 8, ``sim.control_rate``):
   (zero-order hold) over ``steps_per_sample`` plant RK4 steps, and advances
   the controller state by one step, exactly as firmware runs it.
 
-A run is a ``mapaccum`` of one step over the samples, evaluated in chunks so
-long runs can show progress.  Times are ``t_k = k * dt`` (and
+A run evaluates one CasADi step Function per sample: compiled to machine code
+with a fixed loop around it (:mod:`sim.compiled`, cached on disk), or, without
+a C compiler, interpreted by CasADi as a ``mapaccum`` over the samples; the
+two give the same bits (tested).  Runs are evaluated in chunks so long runs
+can show progress.  Times are ``t_k = k * dt`` (and
 ``t_k + j * dt`` inside a sample), which the C simulator reproduces.
 """
 
 from __future__ import annotations
 
+import functools
 import sys
 from dataclasses import dataclass
 
@@ -26,10 +30,14 @@ import numpy as np
 from model import functions, names, reference
 from model.parameters import Config
 
+from . import compiled
+
 __all__ = ["Run", "simulate", "sample_step", "CHUNK"]
 
 #: Samples per CasADi evaluation; progress is reported between chunks.
 CHUNK = 10000
+#: Up to this many plant steps per sample are unrolled into the step itself.
+_UNROLLED = 20
 
 
 @dataclass
@@ -54,46 +62,70 @@ def _row(t, plant_state, controller_state, reference_sample, law) -> ca.SX:
 
 
 def sample_step(config: Config) -> ca.Function:
-    """``advance(joint_state, t) -> (joint_state_next, row)`` for one sample.
+    """``advance(joint_state, t, dt, gains, world) -> (joint_state_next, row)``.
 
-    ``joint_state`` is the plant state then the controller state (9).
+    One sample of the run: ``joint_state`` is the plant state then the
+    controller state (9); ``gains`` and ``world`` are the controller and plant
+    parameter vectors, inputs rather than constants, so one compiled step
+    serves every configuration of the same structure.
     """
-    kind = config.scenario.controller
-    trajectory = reference.build(config)
-    dt = config.sim.dt
-    gains = ca.DM(config.controller_vector())
-    world = ca.DM(config.plant_vector())
+    return _sample_step(config.scenario.controller, config.scenario.trajectory,
+                        config.reference.x, config.reference.y,
+                        config.sim.control_rate > 0, config.steps_per_sample)
+
+
+@functools.lru_cache(maxsize=32)
+def _sample_step(kind, trajectory_name, x_text, y_text, sampled, per_sample) -> ca.Function:
+    trajectory = reference.build_named(trajectory_name, x_text, y_text)
     joint = ca.SX.sym("joint", len(names.PLANT_STATE) + len(names.CONTROLLER_STATE))
-    t = ca.SX.sym("t")
+    t, dt = ca.SX.sym("t"), ca.SX.sym("dt")
+    gains = ca.SX.sym("gains", len(names.CONTROLLER_PARAMETERS))
+    world = ca.SX.sym("world", len(names.PLANT_PARAMETERS))
     plant_state, state = joint[:5], joint[5:]
     sample = trajectory(t)
-    if config.sim.control_rate <= 0:
+    if not sampled:
         law = dict(zip(functions.LAW_OUTPUTS,
                        functions.control_law_function(kind)(plant_state[0:3], plant_state[3:5],
                                                             sample, state, gains)))
         following = ca.vertcat(*functions.closed_loop_rk4(kind)(
             plant_state, state, sample, trajectory(t + dt / 2), trajectory(t + dt),
             t, dt, gains, world))
-        return ca.Function("advance", [joint, t], [following, _row(t, plant_state, state,
-                                                                  sample, law)])
+        return ca.Function("wmr_sample_step", [joint, t, dt, gains, world],
+                           [following, _row(t, plant_state, state, sample, law)])
     step = dict(zip(functions.STEP_OUTPUTS,
                     functions.controller_step(kind)(plant_state[0:3], plant_state[3:5],
                                                     sample, state, gains)))
-    per_sample = config.steps_per_sample
-    held = functions.plant_rk4().mapaccum(per_sample)
-    offsets = ca.DM(np.arange(per_sample, dtype=float)).T * dt
-    plant_symbol = ca.MX.sym("plant", 5)
-    voltage_symbol, time_symbol = ca.MX.sym("voltage", 2), ca.MX.sym("t")
-    trajectory_of_plant = held(plant_symbol, voltage_symbol,
-                               time_symbol + offsets, dt, world)[:, -1]
-    hold = ca.Function("hold", [plant_symbol, voltage_symbol, time_symbol],
-                       [trajectory_of_plant])
-    law_function = ca.Function("law", [joint, t], [
-        step["voltage"], step["state_next"], _row(t, plant_state, state, sample, step)])
-    joint_mx, t_mx = ca.MX.sym("joint", joint.numel()), ca.MX.sym("t")
-    voltage, state_next, row = law_function(joint_mx, t_mx)
-    following = ca.vertcat(hold(joint_mx[:5], voltage, t_mx), state_next)
-    return ca.Function("advance", [joint_mx, t_mx], [following, row])
+    # Zero-order hold: per_sample plant RK4 steps at t + j dt with the voltage held.
+    plant = functions.plant_rk4()
+    held = plant_state
+    for j in range(per_sample) if per_sample <= _UNROLLED else ():
+        held = plant(held, step["voltage"], t + j * dt, dt, world)
+    if per_sample > _UNROLLED:
+        offsets = ca.DM(np.arange(per_sample, dtype=float)).T
+        plant_symbol, voltage_symbol = ca.MX.sym("plant", 5), ca.MX.sym("voltage", 2)
+        time_symbol, dt_symbol = ca.MX.sym("t"), ca.MX.sym("dt")
+        world_symbol = ca.MX.sym("world", world.numel())
+        hold = ca.Function("hold", [plant_symbol, voltage_symbol, time_symbol, dt_symbol,
+                                    world_symbol],
+                           [plant.mapaccum(per_sample)(plant_symbol, voltage_symbol,
+                                                       time_symbol + offsets * dt_symbol,
+                                                       dt_symbol, world_symbol)[:, -1]])
+        law = ca.Function("law", [joint, t, gains], [
+            step["voltage"], step["state_next"], _row(t, plant_state, state, sample, step)])
+        inputs = [ca.MX.sym("joint", joint.numel()), ca.MX.sym("t"), ca.MX.sym("dt"),
+                  ca.MX.sym("gains", gains.numel()), ca.MX.sym("world", world.numel())]
+        voltage, state_next, row = law(inputs[0], inputs[1], inputs[3])
+        following = ca.vertcat(hold(inputs[0][:5], voltage, inputs[1], inputs[2], inputs[4]),
+                               state_next)
+        return ca.Function("wmr_sample_step", inputs, [following, row])
+    return ca.Function("wmr_sample_step", [joint, t, dt, gains, world],
+                       [ca.vertcat(held, step["state_next"]),
+                        _row(t, plant_state, state, sample, step)])
+
+
+@functools.lru_cache(maxsize=32)
+def _compiled(advance: ca.Function):
+    return compiled.rollout(advance)
 
 
 def simulate(config: Config, progress: bool = False) -> Run:
@@ -103,6 +135,9 @@ def simulate(config: Config, progress: bool = False) -> Run:
     step_dt = config.sim.dt
     per_sample = config.steps_per_sample
     advance = sample_step(config)
+    runner = _compiled(advance)
+    gains = np.asarray(config.controller_vector(), dtype=float)
+    world = np.asarray(config.plant_vector(), dtype=float)
     joint = np.concatenate([np.asarray(config.scenario.q0, float), [0.0, 0.0],
                             config.initial_controller_state()])
     rows = []
@@ -110,16 +145,21 @@ def simulate(config: Config, progress: bool = False) -> Run:
     done = 0
     while done < samples:
         count = min(CHUNK, samples - done)
-        if count not in rollouts:
-            rollouts[count] = advance.mapaccum(count)
         times = np.arange(done, done + count, dtype=float) * (per_sample * step_dt)
-        states, chunk_rows = rollouts[count](joint, times.reshape(1, -1))
-        states = np.asarray(states)
-        # Column j is the state after sample j; the last row is at t_N, so the
-        # run's final state is the one before the last advance.
-        final = states[:, -2] if count > 1 else joint
-        joint = states[:, -1]
-        rows.append(np.asarray(chunk_rows).T)
+        if runner is not None:
+            chunk_rows, final, joint = runner.run(joint, times, step_dt, gains, world)
+            rows.append(chunk_rows)
+        else:
+            if count not in rollouts:
+                rollouts[count] = advance.mapaccum(count)
+            states, chunk_rows = rollouts[count](joint, times.reshape(1, -1), step_dt,
+                                                 gains, world)
+            states = np.asarray(states)
+            # Column j is the state after sample j; the last row is at t_N, so the
+            # run's final state is the one before the last advance.
+            final = states[:, -2] if count > 1 else joint
+            joint = states[:, -1]
+            rows.append(np.asarray(chunk_rows).T)
         done += count
         if progress:
             print(f"\r  simulated {done * period:8.2f} / {config.scenario.duration:g} s",

@@ -35,3 +35,25 @@ def test_simulation_rollout_chunked_equals_single_evaluation(simulated, monkeypa
     assert np.array_equal(pieces.data, whole.data)
     assert np.array_equal(pieces.final_plant_state, whole.final_plant_state)
     assert np.array_equal(pieces.final_controller_state, whole.final_controller_state)
+
+
+@pytest.mark.parametrize("rate", [0.0, 1000.0, 40.0])
+def test_simulation_rollout_compiled_equals_interpreted(monkeypatch, tmp_path, rate):
+    """The compiled loop (sim/compiled.py) and CasADi's interpreted mapaccum
+    evaluate the same step: every row and the final state agree to the bit.
+    40 Hz at dt = 1 ms has 25 plant steps per sample, past the unrolled form."""
+    from sim import simulate as rollout
+
+    monkeypatch.setenv("WMR_ASMC_CACHE", str(tmp_path))
+    cfg = config.scenario("eight", "asmc").with_values(
+        scenario={"duration": 3.0}, sim={"control_rate": rate})
+    rollout._compiled.cache_clear()
+    compiled = rollout.simulate(cfg)
+    assert list(tmp_path.glob("rollout_*.so")), "no compiled library was built"
+    monkeypatch.setenv("WMR_ASMC_COMPILE", "0")
+    rollout._compiled.cache_clear()
+    interpreted = rollout.simulate(cfg)
+    rollout._compiled.cache_clear()
+    assert np.array_equal(compiled.data, interpreted.data)
+    assert np.array_equal(compiled.final_plant_state, interpreted.final_plant_state)
+    assert np.array_equal(compiled.final_controller_state, interpreted.final_controller_state)
