@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Install what wmr-asmc needs on a fresh Debian machine, only what is missing:
-# the ARM toolchain, QEMU, clang and valgrind from Debian, then a Python venv
+# the ARM toolchain, QEMU, clang with its sanitizer and libFuzzer runtimes, and
+# valgrind from Debian, then a Python venv
 # with the project and its test/plot/cluster extras.  Safe to run repeatedly.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=()
-for package in gcc make gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang valgrind; do
+for package in gcc make gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang libclang-rt-14-dev valgrind; do
   dpkg -s "$package" >/dev/null 2>&1 || packages+=("$package")
 done
 if [ ${#packages[@]} -gt 0 ]; then

@@ -59,10 +59,8 @@ def run(args: argparse.Namespace) -> int:
 
 def _warn_about_sampling(config: Config) -> None:
     """Warn when the controller rate is too slow for the gains (stability checks)."""
-    try:
-        from stability.sampled_data import control_rate_warning
-    except ImportError:
-        return
+    from stability.sampled_data import control_rate_warning
+
     message = control_rate_warning(config)
     if message:
         print(f"wmr-asmc simulate: warning: {message}", file=sys.stderr)
