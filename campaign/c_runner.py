@@ -19,6 +19,8 @@ __all__ = ["build", "run_scores", "RESULT_NAMES", "SOURCE"]
 
 REPOSITORY = Path(__file__).resolve().parent.parent
 SOURCE = REPOSITORY / "campaign" / "c" / "campaign_sim.c"
+#: The sensor-noise generator shared with the thin C simulator.
+NOISE_HEADER = REPOSITORY / "sim" / "c" / "sensor_noise.h"
 GENERATED = REPOSITORY / "generated"
 BUILD = REPOSITORY / "build" / "campaign"
 FUNCTIONS = ["wmr_asmc_step", "wmr_smc_step", "wmr_plant_ode", "wmr_plant_rk4",
@@ -38,7 +40,8 @@ def build() -> Path:
     BUILD.mkdir(parents=True, exist_ok=True)
     executable = BUILD / "campaign_sim"
     sources = [SOURCE] + [GENERATED / "double" / f"{name}.c" for name in FUNCTIONS]
-    headers = list((GENERATED / "double").glob("*.h")) + [GENERATED / "wmr_dimensions.h"]
+    headers = list((GENERATED / "double").glob("*.h")) + [GENERATED / "wmr_dimensions.h",
+                                                          NOISE_HEADER]
     with open(BUILD / ".lock", "w") as lock:
         # Several worker processes may start at once; one compiles, the others wait.
         fcntl.flock(lock, fcntl.LOCK_EX)
@@ -47,7 +50,8 @@ def build() -> Path:
             temporary = BUILD / "campaign_sim.tmp"
             done = subprocess.run(
                 ["cc", "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2",
-                 f"-I{GENERATED}", f"-I{GENERATED / 'double'}", *map(str, sources), "-lm",
+                 f"-I{GENERATED}", f"-I{GENERATED / 'double'}", f"-I{NOISE_HEADER.parent}",
+                 *map(str, sources), "-lm",
                  "-o", str(temporary)], capture_output=True, text=True)
             if done.returncode != 0:
                 raise RuntimeError(f"building {SOURCE.name} failed:\n{done.stderr}")

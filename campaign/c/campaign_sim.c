@@ -27,6 +27,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sensor_noise.h"
 #include "wmr_dimensions.h"
 #include "wmr_asmc_step.h"
 #include "wmr_plant_ode.h"
@@ -52,21 +53,6 @@ FITS(wmr_tracking_error)
 /* Fraction of the run, at its end, over which convergence is judged
  * (campaign/backend.py FINAL_WINDOW; passed in to keep one definition). */
 static double final_window = 0.2;
-
-static uint64_t next_random(uint64_t *state)
-{
-    uint64_t z = (*state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-
-static double standard_normal(uint64_t *state)
-{
-    double u1 = ((double)(next_random(state) >> 11) + 1.0) * (1.0 / 9007199254740992.0);
-    double u2 = (double)(next_random(state) >> 11) * (1.0 / 9007199254740992.0);
-    return sqrt(-2.0 * log(u1)) * cos(6.283185307179586 * u2);
-}
 
 static int read_numbers(double *values, int count)
 {

@@ -24,7 +24,7 @@ $(BUILD)/wmr_sim: $(OBJECTS)
 $(BUILD)/%.o: $(GENERATED)/double/%.c $(GENERATED)/double/%.h | $(BUILD)
 	$(CC) $(WARNINGS) $(OPTIMIZE) -c $< -o $@
 
-$(BUILD)/main.o: main.c $(wildcard $(GENERATED)/double/*.h) $(GENERATED)/wmr_dimensions.h | $(BUILD)
+$(BUILD)/main.o: main.c sensor_noise.h $(wildcard $(GENERATED)/double/*.h) $(GENERATED)/wmr_dimensions.h | $(BUILD)
 	$(CC) $(WARNINGS) $(OPTIMIZE) -I$(GENERATED) -I$(GENERATED)/double -c $< -o $@
 
 $(BUILD):

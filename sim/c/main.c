@@ -24,6 +24,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sensor_noise.h"
 #include "wmr_dimensions.h"
 #include "wmr_asmc_closed_loop_rk4.h"
 #include "wmr_asmc_law.h"
@@ -117,23 +118,6 @@ static int read_input(const char *path, simulation_input *input)
          read_doubles(file, "noise_std", input->noise_std, WMR_NX_PLANT);
     fclose(file);
     return ok;
-}
-
-/* splitmix64: small, fast, seeded; enough for additive sensor noise. */
-static uint64_t next_random(uint64_t *state)
-{
-    uint64_t z = (*state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-
-static double standard_normal(uint64_t *state)
-{
-    /* Box-Muller; u1 in (0, 1] so the log is finite. */
-    double u1 = ((double)(next_random(state) >> 11) + 1.0) * (1.0 / 9007199254740992.0);
-    double u2 = (double)(next_random(state) >> 11) * (1.0 / 9007199254740992.0);
-    return sqrt(-2.0 * log(u1)) * cos(6.283185307179586 * u2);
 }
 
 /* numpy: mod(a + pi, 2 pi) - pi, with -pi mapped to pi (sim/metrics.py _wrap). */
