@@ -7,12 +7,21 @@ adds only what a symbolic Function cannot: input validation with a fault
 status, a safe all-zero output, and the controller state left untouched on a
 fault.  The limits and status codes are those of :mod:`sim.safe_step`, the
 Python form of the same guard, so the two cannot disagree.
+
+The guard runs every sample, so its common case is cheap: ``wmr_input_guard.h``
+holds a straight-line test of all input elements (parameters included), one
+unsigned compare of each bit pattern against a constant, inlined into the step;
+only a sample it refuses goes through the table-driven classification
+(``wmr_controller_check_inputs``) that decides the status.  The outputs are
+checked the same way: one sum, finite iff every output is (barring overflow of
+the sum itself), before any per-element test.
 """
 
 from __future__ import annotations
 
 import math
 import re
+import struct
 
 from model import functions, names
 from sim import safe_step
@@ -37,6 +46,11 @@ _STATUS_TEXT = {
 #: Inputs checked by the step, in the order of sim.safe_step.INPUT_NAMES.
 _VECTOR_SIZES = {"pose": "WMR_NPOSE", "velocity": "WMR_NVELOCITY", "reference": "WMR_NREF",
                  "state": "WMR_NZ", "parameters": "WMR_NP_CONTROLLER"}
+#: input -> (element names, enum prefix of wmr_dimensions.h)
+_GROUPS = {"pose": (names.POSE, "WMR_POSE"), "velocity": (names.VELOCITY, "WMR_VELOCITY"),
+           "reference": (names.REFERENCE, "WMR_REFERENCE"),
+           "state": (names.CONTROLLER_STATE, "WMR_CONTROLLER_STATE"),
+           "parameters": (names.CONTROLLER_PARAMETERS, "WMR_CONTROLLER_PARAMETER")}
 
 
 def _literal(value: float, real: str) -> str:
@@ -46,15 +60,66 @@ def _literal(value: float, real: str) -> str:
     return text + ("f" if real == "float" else "")
 
 
+#: Unsigned integer type holding one real's IEEE 754 bit pattern, and its width [bit].
+_BITS_TYPE = {"float": "uint32_t", "double": "uint64_t"}
+_BITS_WIDTH = {"float": 32, "double": 64}
+
+
+def _bits(value: float, real: str) -> int:
+    """IEEE 754 bit pattern of ``value`` rounded to ``real`` (as a C literal rounds it)."""
+    if real == "float":
+        return struct.unpack("<I", struct.pack("<f", value))[0]
+    return struct.unpack("<Q", struct.pack("<d", value))[0]
+
+
+def _bits_literal(pattern: int, real: str) -> str:
+    return f"0x{pattern:08X}u" if real == "float" else f"UINT64_C(0x{pattern:016X})"
+
+
+def _element(label: str, name: str) -> str:
+    prefix = _GROUPS[label][1]
+    return f"{label}[{enum_name(prefix, name)}]"
+
+
+def _fast_test(label: str, name: str, limits: tuple[float, float, bool], real: str) -> str:
+    """One element's fast acceptance test: true only if finite and inside its limits.
+
+    Symmetric limits and limits with a lower bound of 0 are tested as one
+    unsigned compare on the bit pattern (NaN and Inf have the largest
+    exponent, so they fail it; a sign bit makes a negative value huge); any
+    other interval as two float compares (NaN fails both).
+    """
+    low, high, low_open = limits
+    element = _element(label, name)
+    if high > 0 and low == -high and not low_open:
+        twice = (_bits(high, real) << 1) & ((1 << _BITS_WIDTH[real]) - 1)
+        return f"wmr_within_magnitude({element}, {_bits_literal(twice, real)})"
+    if high > 0 and low == 0:
+        test = "wmr_within_open_low" if low_open else "wmr_within_closed_low"
+        return f"{test}({element}, {_bits_literal(_bits(high, real), real)})"
+    return (f"({element} {'>' if low_open else '>='} {_literal(low, real)} && "
+            f"{element} <= {_literal(high, real)})")
+
+
+def _fast_tests(real: str) -> str:
+    """The conjunction of every input element's fast test, one line each."""
+    lines = []
+    for label in safe_step.INPUT_NAMES:
+        element_names = _GROUPS[label][0]
+        for name, limits in zip(element_names, safe_step.INPUT_LIMITS[label]):
+            low, high, low_open = limits
+            bracket = "(" if low_open else "["
+            lines.append(f"{_fast_test(label, name, limits, real)} /* {bracket}{low:g}, {high:g}] */")
+    return "\n        && ".join(lines)
+
+
 def _limits_table(real: str) -> str:
     """Static const limit tables (read-only data, no mutable state)."""
     lines = []
     for label in safe_step.INPUT_NAMES:
         entries = safe_step.INPUT_LIMITS[label]
         lines.append(f"static const wmr_limit wmr_limits_{label}[{_VECTOR_SIZES[label]}] = {{")
-        element_names = {"pose": names.POSE, "velocity": names.VELOCITY,
-                         "reference": names.REFERENCE, "state": names.CONTROLLER_STATE,
-                         "parameters": names.CONTROLLER_PARAMETERS}[label]
+        element_names = _GROUPS[label][0]
         for name, (low, high, low_open) in zip(element_names, entries):
             if not (math.isfinite(low) and math.isfinite(high)):
                 raise ValueError(f"sim.safe_step.INPUT_LIMITS[{label!r}] {name}: limits must be finite")
@@ -67,9 +132,7 @@ def _limits_table(real: str) -> str:
 def _limits_comment() -> str:
     lines = []
     for label in safe_step.INPUT_NAMES:
-        element_names = {"pose": names.POSE, "velocity": names.VELOCITY,
-                         "reference": names.REFERENCE, "state": names.CONTROLLER_STATE,
-                         "parameters": names.CONTROLLER_PARAMETERS}[label]
+        element_names = _GROUPS[label][0]
         parts = []
         for name, (low, high, low_open) in zip(element_names, safe_step.INPUT_LIMITS[label]):
             parts.append(f"{name} {'(' if low_open else '['}{low:g}, {high:g}]")
@@ -161,6 +224,7 @@ COMMON_SOURCE = r"""#include <math.h>
 #include <stddef.h>
 
 #include "wmr_controller.h"
+#include "wmr_input_guard.h"
 
 /* One element's allowed interval; low_open: the value must be > low. */
 typedef struct wmr_limit {
@@ -171,9 +235,8 @@ typedef struct wmr_limit {
 
 @TABLES@
 
-/* 0: inside, 1: out of range, 2: not finite.  One comparison pair passes
- * every good value (NaN fails every comparison), so only a failing element
- * pays for the classification: the guard runs every sample. */
+/* 0: inside, 1: out of range, 2: not finite.  The classification of a sample
+ * the fast test refused: which fault, exactly as sim/safe_step.py says. */
 static int wmr_check_vector(const @REAL@ *values, const wmr_limit *limits, int count)
 {
     int index, out_of_range = 0;
@@ -192,11 +255,13 @@ static int wmr_check_vector(const @REAL@ *values, const wmr_limit *limits, int c
     return out_of_range;
 }
 
-int wmr_controller_check_inputs(const @REAL@ pose[WMR_NPOSE],
-                                const @REAL@ velocity[WMR_NVELOCITY],
-                                const @REAL@ reference[WMR_NREF],
-                                const @REAL@ state[WMR_NZ],
-                                const @REAL@ parameters[WMR_NP_CONTROLLER])
+/* The status of a sample the fast test refused: NOT_FINITE if any element is
+ * NaN/Inf, else OUT_OF_RANGE if any is outside, else OK (a -0.0). */
+static int wmr_classify_inputs(const @REAL@ pose[WMR_NPOSE],
+                               const @REAL@ velocity[WMR_NVELOCITY],
+                               const @REAL@ reference[WMR_NREF],
+                               const @REAL@ state[WMR_NZ],
+                               const @REAL@ parameters[WMR_NP_CONTROLLER])
 {
     const @REAL@ *vectors[5];
     const wmr_limit *limits[5];
@@ -208,17 +273,27 @@ int wmr_controller_check_inputs(const @REAL@ pose[WMR_NPOSE],
     limits[2] = wmr_limits_reference; limits[3] = wmr_limits_state;
     limits[4] = wmr_limits_parameters;
     for (index = 0; index < 5; ++index) {
-        int found;
-        if (vectors[index] == NULL) {
-            return WMR_STATUS_BAD_ARGUMENT;
-        }
-        found = wmr_check_vector(vectors[index], limits[index], counts[index]);
-        if (found > worst) {
-            worst = found;
-        }
+        const int found = wmr_check_vector(vectors[index], limits[index], counts[index]);
+        worst = found > worst ? found : worst;
     }
     return worst == 2 ? WMR_STATUS_NOT_FINITE
          : worst == 1 ? WMR_STATUS_OUT_OF_RANGE : WMR_STATUS_OK;
+}
+
+int wmr_controller_check_inputs(const @REAL@ pose[WMR_NPOSE],
+                                const @REAL@ velocity[WMR_NVELOCITY],
+                                const @REAL@ reference[WMR_NREF],
+                                const @REAL@ state[WMR_NZ],
+                                const @REAL@ parameters[WMR_NP_CONTROLLER])
+{
+    if (pose == NULL || velocity == NULL || reference == NULL || state == NULL
+            || parameters == NULL) {
+        return WMR_STATUS_BAD_ARGUMENT;
+    }
+    if (wmr_inputs_plainly_valid(pose, velocity, reference, state, parameters)) {
+        return WMR_STATUS_OK;
+    }
+    return wmr_classify_inputs(pose, velocity, reference, state, parameters);
 }
 
 void wmr_controller_zero_output(wmr_controller_output *output)
@@ -237,6 +312,70 @@ void wmr_controller_zero_output(wmr_controller_output *output)
     }
     output->saturated = 0;
 }
+"""
+
+GUARD_HEADER = r"""#ifndef WMR_GENERATED_INPUT_GUARD_H
+#define WMR_GENERATED_INPUT_GUARD_H
+
+/* Internal to the typed controller API (included by its .c files, not part
+ * of the API): the per-sample fast test of the input limits listed in
+ * wmr_controller.h, inlined into every step.  The authoritative
+ * classification is wmr_controller_check_inputs. */
+
+#include <float.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "../wmr_dimensions.h"
+
+/* The fast test reads IEEE 754 bit patterns: refuse to compile where @REAL@
+ * is not IEEE 754 binary@WIDTH@. */
+typedef char wmr_real_is_ieee_binary@WIDTH@[(sizeof(@REAL@) == sizeof(@BITS@)
+                                       && @MANT_DIG@ && @MAX_EXP@) ? 1 : -1];
+
+static inline @BITS@ wmr_bits(@REAL@ value)
+{
+    @BITS@ bits;
+    memcpy(&bits, &value, sizeof bits); /* the portable type pun: one load */
+    return bits;
+}
+
+/* |value| <= limit, limit_twice = bits(limit) << 1: dropping the sign bit
+ * leaves the magnitude's bits, which order like the magnitudes; NaN and Inf
+ * have the all-ones exponent, above every finite limit. */
+static inline int wmr_within_magnitude(@REAL@ value, @BITS@ limit_twice)
+{
+    return (@BITS@)(wmr_bits(value) << 1) <= limit_twice;
+}
+
+/* 0 <= value <= high (high_bits = bits(high) > 0): a set sign bit makes any
+ * negative value (and -0.0, which the classification then accepts) huge. */
+static inline int wmr_within_closed_low(@REAL@ value, @BITS@ high_bits)
+{
+    return wmr_bits(value) <= high_bits;
+}
+
+/* 0 < value <= high: as above, and +0.0 (bits 0) wraps to the top. */
+static inline int wmr_within_open_low(@REAL@ value, @BITS@ high_bits)
+{
+    return (@BITS@)(wmr_bits(value) - 1u) < high_bits;
+}
+
+/* 1 if every element is finite and inside its limits.  One unsigned compare
+ * per element (NaN, Inf and out-of-range all fail it), straight-line with the
+ * limits as constants: this runs every sample.  0 only means "classify": it
+ * never accepts a bad element, but refuses the valid -0.0 of a closed lower
+ * bound, which wmr_controller_check_inputs then accepts. */
+static inline int wmr_inputs_plainly_valid(const @REAL@ pose[WMR_NPOSE],
+                                           const @REAL@ velocity[WMR_NVELOCITY],
+                                           const @REAL@ reference[WMR_NREF],
+                                           const @REAL@ state[WMR_NZ],
+                                           const @REAL@ parameters[WMR_NP_CONTROLLER])
+{
+    return @FAST_TESTS@;
+}
+
+#endif /* WMR_GENERATED_INPUT_GUARD_H */
 """
 
 CONTROLLER_HEADER = r"""#ifndef WMR_GENERATED_@KIND_UPPER@_CONTROLLER_H
@@ -305,10 +444,26 @@ CONTROLLER_SOURCE = r"""#include <math.h>
 
 #include "wmr_@KIND@_controller.h"
 #include "wmr_@KIND@_step.h"
+#include "wmr_input_guard.h"
 
 static void wmr_@KIND@_state_vector(const wmr_@KIND@_controller *controller, @REAL@ state[WMR_NZ])
 {
 @STATE_TO_VECTOR@
+}
+
+/* What every fault returns: the safe all-zero output (the state is left alone). */
+static int wmr_@KIND@_fault(wmr_controller_output *output, int status)
+{
+    wmr_controller_zero_output(output);
+    return status;
+}
+
+/* 1 if every output element is finite; wmr_@KIND@_controller_step runs it
+ * only when the sum of the outputs is not. */
+static int wmr_@KIND@_outputs_finite(const wmr_controller_output *result,
+                                     const @REAL@ state_next[WMR_NZ], @REAL@ saturated)
+{
+    return @OUTPUTS_FINITE@;
 }
 
 int wmr_@KIND@_controller_init(wmr_@KIND@_controller *controller,
@@ -358,55 +513,45 @@ int wmr_@KIND@_controller_step(wmr_@KIND@_controller *controller,
                                const @REAL@ reference[WMR_NREF],
                                wmr_controller_output *output)
 {
-    @REAL@ state[WMR_NZ], state_next[WMR_NZ], saturated = 0;
+    @REAL@ state[WMR_NZ], state_next[WMR_NZ], saturated = 0, sum;
     wmr_controller_output result;
     const @REAL@ *arg[wmr_@KIND@_step_SZ_ARG];
     @REAL@ *res[wmr_@KIND@_step_SZ_RES];
     int iw[wmr_@KIND@_step_SZ_IW + 1];
     @REAL@ w[wmr_@KIND@_step_SZ_W + 1];
-    int index, status;
+    int status;
     if (output == NULL) {
         return WMR_STATUS_BAD_ARGUMENT;
     }
-    wmr_controller_zero_output(output);
     if (controller == NULL || controller->ready != 1) {
-        return WMR_STATUS_BAD_ARGUMENT;
+        return wmr_@KIND@_fault(output, WMR_STATUS_BAD_ARGUMENT);
     }
     wmr_@KIND@_state_vector(controller, state);
-    status = wmr_controller_check_inputs(pose, velocity, reference, state,
-                                         controller->parameters);
-    if (status != WMR_STATUS_OK) {
-        return status;
+    /* The inlined fast test passes a good sample; only a refused one pays for
+     * the classification (NULL vector, NaN/Inf or out of range, or a -0.0
+     * that is in fact valid). */
+    if (pose == NULL || velocity == NULL || reference == NULL
+            || !wmr_inputs_plainly_valid(pose, velocity, reference, state,
+                                         controller->parameters)) {
+        status = wmr_controller_check_inputs(pose, velocity, reference, state,
+                                             controller->parameters);
+        if (status != WMR_STATUS_OK) {
+            return wmr_@KIND@_fault(output, status);
+        }
     }
 @ARGUMENTS@
     if (wmr_@KIND@_step(arg, res, iw, w, 0) != 0) {
-        return WMR_STATUS_BAD_OUTPUT;
+        return wmr_@KIND@_fault(output, WMR_STATUS_BAD_OUTPUT);
+    }
+    /* A finite input can still overflow; nothing non-finite leaves the API.
+     * sum - sum is 0 when every output is finite, NaN when one is NaN or Inf
+     * (or when finite outputs overflow the sum: then the element test decides),
+     * so a good sample pays one sum. */
+    sum = @OUTPUT_SUM@;
+    if (!(sum - sum == 0) && !wmr_@KIND@_outputs_finite(&result, state_next, saturated)) {
+        return wmr_@KIND@_fault(output, WMR_STATUS_BAD_OUTPUT);
     }
     result.saturated = saturated > 0 ? 1 : 0;
-    /* A finite input can still overflow; nothing non-finite leaves the API. */
-    for (index = 0; index < WMR_NZ; ++index) {
-        if (!isfinite(state_next[index])) {
-            return WMR_STATUS_BAD_OUTPUT;
-        }
-    }
-    for (index = 0; index < WMR_NWHEELS; ++index) {
-        if (!isfinite(result.torque[index]) || !isfinite(result.voltage[index])) {
-            return WMR_STATUS_BAD_OUTPUT;
-        }
-    }
-    for (index = 0; index < WMR_NVELOCITY; ++index) {
-        if (!isfinite(result.surface[index]) || !isfinite(result.velocity_error[index])) {
-            return WMR_STATUS_BAD_OUTPUT;
-        }
-    }
-    for (index = 0; index < WMR_NQE; ++index) {
-        if (!isfinite(result.tracking_error[index])) {
-            return WMR_STATUS_BAD_OUTPUT;
-        }
-    }
-    if (!isfinite(saturated)) {
-        return WMR_STATUS_BAD_OUTPUT;
-    }
 @COMMIT_STATE@
     *output = result;
     return WMR_STATUS_OK;
@@ -425,10 +570,30 @@ def _fill(template: str, values: dict[str, str]) -> str:
 
 def common_files(real: str) -> dict[str, str]:
     """``wmr_controller.h`` and ``wmr_controller.c`` for one precision."""
+    float_macros = real == "float"
     values = {"REAL": real, "LIMITS": _limits_comment(), "STATUS": _status_enum(),
-              "OUTPUT": _output_struct(real), "TABLES": _limits_table(real)}
+              "OUTPUT": _output_struct(real), "TABLES": _limits_table(real),
+              "BITS": _BITS_TYPE[real], "WIDTH": str(_BITS_WIDTH[real]),
+              "MANT_DIG": "FLT_MANT_DIG == 24" if float_macros else "DBL_MANT_DIG == 53",
+              "MAX_EXP": "FLT_MAX_EXP == 128" if float_macros else "DBL_MAX_EXP == 1024",
+              "FAST_TESTS": _fast_tests(real)}
     return {"wmr_controller.h": _fill(COMMON_HEADER, values),
+            "wmr_input_guard.h": _fill(GUARD_HEADER, values),
             "wmr_controller.c": _fill(COMMON_SOURCE, values)}
+
+
+def _output_values(step, result: str) -> list[str]:
+    """Every element the step writes, as C expressions (``result``: the output struct)."""
+    values = []
+    for index, name in enumerate(functions.STEP_OUTPUTS):
+        size = step.numel_out(index)
+        if name == "saturated":
+            values.append("saturated")
+        elif name == "state_next":
+            values += [f"state_next[{i}]" for i in range(size)]
+        else:
+            values += [f"{result}{name}[{i}]" for i in range(size)]
+    return values
 
 
 def controller_files(kind: str, real: str) -> dict[str, str]:
@@ -480,7 +645,10 @@ def controller_files(kind: str, real: str) -> dict[str, str]:
                                 "parameters [m/s^2, rad/s^2]"),
             "RESET_DOC": "gamma_1/2 to K (unused by the SMC law, kept for the CSV columns)",
         }
-    values = {"REAL": real, "KIND": kind, "KIND_UPPER": kind.upper(), "STATE_FIELDS": fields,
+    values = {"OUTPUT_SUM": "\n          + ".join(_output_values(step, "result.")),
+              "OUTPUTS_FINITE": "\n        && ".join(
+                  f"isfinite({v})" for v in _output_values(step, "result->")),
+              "REAL": real, "KIND": kind, "KIND_UPPER": kind.upper(), "STATE_FIELDS": fields,
               "STATE_TO_VECTOR": to_vector, "COMMIT_STATE": commit, "RESET_BODY": reset,
               "ARGUMENTS": arguments, **extra}
     return {f"wmr_{kind}_controller.h": _fill(CONTROLLER_HEADER, values),

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from model import config, names, reference
-from sim.safe_step import INPUT_NAMES, SafeStep, Status
+from sim.safe_step import INPUT_LIMITS, INPUT_NAMES, SafeStep, Status
 
 REPOSITORY = Path(__file__).resolve().parent.parent
 GENERATED = REPOSITORY / "generated"
@@ -174,3 +174,91 @@ def test_hardening_c_api_sanitized_build_agrees_and_stays_clean(harnesses):
     sanitized = subprocess.run([str(harnesses["double_san"])], input="\n".join(lines) + "\n",
                                capture_output=True, text=True, check=True).stdout
     assert plain == sanitized
+
+
+def boundary_values(low: float, high: float, precision: str) -> list[float]:
+    """Each limit, its nearest neighbours in the build's precision, signed zeros,
+    the smallest subnormals and both NaN signs: where a bit-pattern test could
+    disagree with a float comparison."""
+    real = np.float32 if precision == "float" else np.float64
+    values = []
+    for limit in (low, high):
+        limit = real(limit)
+        values += [limit, np.nextafter(limit, real(-np.inf)), np.nextafter(limit, real(np.inf))]
+    tiny = np.nextafter(real(0), real(1))
+    values += [real(0.0), real(-0.0), tiny, -tiny, real(np.nan), -real(np.nan)]
+    return [float(v) for v in values]
+
+
+def real_text(value: float) -> str:
+    if np.isnan(value):
+        return "-nan" if np.signbit(value) else "nan"
+    return float(value).hex() if np.isfinite(value) else repr(float(value))
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_hardening_c_api_limits_are_exact_at_every_boundary(harnesses, precision):
+    # The step's fast guard compares bit patterns; Python compares floats.
+    cases = []
+    for kind in KINDS:
+        for label in INPUT_NAMES:
+            for index, (low, high, _) in enumerate(INPUT_LIMITS[label]):
+                for value in boundary_values(low, high, precision):
+                    inputs = {k: v.copy() for k, v in nominal().items()}
+                    inputs[label][index] = value
+                    cases.append((kind, label, index, value, inputs))
+    lines = [" ".join([line(kind, inputs).split()[0]]
+                      + [real_text(v) for v in [*nominal()["parameters"], 3.0, 4.0]]
+                      + [real_text(v) for n in INPUT_NAMES for v in inputs[n]])
+             for kind, _, _, _, inputs in cases]
+    steps = {kind: SafeStep(kind) for kind in KINDS}
+    seen = set()
+    for (kind, label, index, value, inputs), c in zip(cases, run(harnesses[precision], lines)):
+        where = (precision, kind, label, ELEMENTS[label][index], value)
+        python = steps[kind](*(inputs[n] for n in INPUT_NAMES))
+        if precision == "float" and python.status in (Status.OK, Status.BAD_OUTPUT):
+            # The guard accepted; a subnormal divisor may overflow float, not double.
+            assert c["status"] in (Status.OK, Status.BAD_OUTPUT), where
+        else:
+            assert c["status"] == python.status, where
+        seen.add(python.status)
+        if python.status != Status.OK:
+            assert not any(c[n].any() for n in ("torque", "voltage", "surface")), where
+            assert c["state_unchanged"] == 1, where
+    assert {Status.OK, Status.NOT_FINITE, Status.OUT_OF_RANGE} <= seen
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_hardening_c_api_overflowing_output_is_a_fault(harnesses, precision):
+    # Every input in range, yet v / r overflows inside the law.  The double
+    # Python guard is the oracle; in the float build an output the double model
+    # puts beyond the float range must be a fault too.
+    float_max = float(np.finfo(np.float32).max)
+    radii = {"double": [1e-306, 1e-305], "float": [1e-37, 1e-35]}[precision]
+    radius_index = names.CONTROLLER_PARAMETERS.index("wheel_radius")
+    cases = []
+    for radius in radii:
+        inputs = nominal()
+        inputs["parameters"][radius_index] = radius
+        inputs["velocity"] = np.array([1e3, 0.0])
+        cases.append(inputs)
+    steps = {kind: SafeStep(kind) for kind in KINDS}
+    statuses = []
+    for kind in KINDS:
+        lines = [line(kind, inputs, init_parameters=inputs["parameters"]) for inputs in cases]
+        for inputs, c in zip(cases, run(harnesses[precision], lines)):
+            python = steps[kind](*(inputs[n] for n in INPUT_NAMES))
+            largest = max(np.abs(v).max() for v in python.outputs.values())
+            expected = python.status
+            if precision == "float" and python.status == Status.OK and largest > float_max:
+                expected = Status.BAD_OUTPUT
+            assert c["status"] == expected, (kind, inputs["parameters"][radius_index])
+            statuses.append(expected)
+            if expected == Status.OK:
+                scale = max(1.0, np.abs(python.outputs["torque"]).max())
+                assert np.abs(c["torque"] - python.outputs["torque"]).max() <= 1e-5 * scale
+            else:
+                for name in ("torque", "voltage", "surface", "velocity_error", "tracking_error"):
+                    assert not c[name].any(), (kind, name)
+                assert c["state_unchanged"] == 1
+    assert Status.OK in statuses and Status.BAD_OUTPUT in statuses

@@ -10,6 +10,7 @@
 
 #include "wmr_asmc_controller.h"
 #include "wmr_asmc_step.h"
+#include "wmr_input_guard.h"
 
 static void wmr_asmc_state_vector(const wmr_asmc_controller *controller, float state[WMR_NZ])
 {
@@ -17,6 +18,36 @@ static void wmr_asmc_state_vector(const wmr_asmc_controller *controller, float s
     state[WMR_CONTROLLER_STATE_INTEGRAL_W] = controller->integral_w;
     state[WMR_CONTROLLER_STATE_GAMMA_1] = controller->gamma_1;
     state[WMR_CONTROLLER_STATE_GAMMA_2] = controller->gamma_2;
+}
+
+/* What every fault returns: the safe all-zero output (the state is left alone). */
+static int wmr_asmc_fault(wmr_controller_output *output, int status)
+{
+    wmr_controller_zero_output(output);
+    return status;
+}
+
+/* 1 if every output element is finite; wmr_asmc_controller_step runs it
+ * only when the sum of the outputs is not. */
+static int wmr_asmc_outputs_finite(const wmr_controller_output *result,
+                                     const float state_next[WMR_NZ], float saturated)
+{
+    return isfinite(result->torque[0])
+        && isfinite(result->torque[1])
+        && isfinite(result->voltage[0])
+        && isfinite(result->voltage[1])
+        && isfinite(state_next[0])
+        && isfinite(state_next[1])
+        && isfinite(state_next[2])
+        && isfinite(state_next[3])
+        && isfinite(result->surface[0])
+        && isfinite(result->surface[1])
+        && isfinite(result->velocity_error[0])
+        && isfinite(result->velocity_error[1])
+        && isfinite(result->tracking_error[0])
+        && isfinite(result->tracking_error[1])
+        && isfinite(result->tracking_error[2])
+        && isfinite(saturated);
 }
 
 int wmr_asmc_controller_init(wmr_asmc_controller *controller,
@@ -70,25 +101,31 @@ int wmr_asmc_controller_step(wmr_asmc_controller *controller,
                                const float reference[WMR_NREF],
                                wmr_controller_output *output)
 {
-    float state[WMR_NZ], state_next[WMR_NZ], saturated = 0;
+    float state[WMR_NZ], state_next[WMR_NZ], saturated = 0, sum;
     wmr_controller_output result;
     const float *arg[wmr_asmc_step_SZ_ARG];
     float *res[wmr_asmc_step_SZ_RES];
     int iw[wmr_asmc_step_SZ_IW + 1];
     float w[wmr_asmc_step_SZ_W + 1];
-    int index, status;
+    int status;
     if (output == NULL) {
         return WMR_STATUS_BAD_ARGUMENT;
     }
-    wmr_controller_zero_output(output);
     if (controller == NULL || controller->ready != 1) {
-        return WMR_STATUS_BAD_ARGUMENT;
+        return wmr_asmc_fault(output, WMR_STATUS_BAD_ARGUMENT);
     }
     wmr_asmc_state_vector(controller, state);
-    status = wmr_controller_check_inputs(pose, velocity, reference, state,
-                                         controller->parameters);
-    if (status != WMR_STATUS_OK) {
-        return status;
+    /* The inlined fast test passes a good sample; only a refused one pays for
+     * the classification (NULL vector, NaN/Inf or out of range, or a -0.0
+     * that is in fact valid). */
+    if (pose == NULL || velocity == NULL || reference == NULL
+            || !wmr_inputs_plainly_valid(pose, velocity, reference, state,
+                                         controller->parameters)) {
+        status = wmr_controller_check_inputs(pose, velocity, reference, state,
+                                             controller->parameters);
+        if (status != WMR_STATUS_OK) {
+            return wmr_asmc_fault(output, status);
+        }
     }
     arg[0] = pose;
     arg[1] = velocity;
@@ -103,33 +140,32 @@ int wmr_asmc_controller_step(wmr_asmc_controller *controller,
     res[5] = result.tracking_error;
     res[6] = &saturated;
     if (wmr_asmc_step(arg, res, iw, w, 0) != 0) {
-        return WMR_STATUS_BAD_OUTPUT;
+        return wmr_asmc_fault(output, WMR_STATUS_BAD_OUTPUT);
+    }
+    /* A finite input can still overflow; nothing non-finite leaves the API.
+     * sum - sum is 0 when every output is finite, NaN when one is NaN or Inf
+     * (or when finite outputs overflow the sum: then the element test decides),
+     * so a good sample pays one sum. */
+    sum = result.torque[0]
+          + result.torque[1]
+          + result.voltage[0]
+          + result.voltage[1]
+          + state_next[0]
+          + state_next[1]
+          + state_next[2]
+          + state_next[3]
+          + result.surface[0]
+          + result.surface[1]
+          + result.velocity_error[0]
+          + result.velocity_error[1]
+          + result.tracking_error[0]
+          + result.tracking_error[1]
+          + result.tracking_error[2]
+          + saturated;
+    if (!(sum - sum == 0) && !wmr_asmc_outputs_finite(&result, state_next, saturated)) {
+        return wmr_asmc_fault(output, WMR_STATUS_BAD_OUTPUT);
     }
     result.saturated = saturated > 0 ? 1 : 0;
-    /* A finite input can still overflow; nothing non-finite leaves the API. */
-    for (index = 0; index < WMR_NZ; ++index) {
-        if (!isfinite(state_next[index])) {
-            return WMR_STATUS_BAD_OUTPUT;
-        }
-    }
-    for (index = 0; index < WMR_NWHEELS; ++index) {
-        if (!isfinite(result.torque[index]) || !isfinite(result.voltage[index])) {
-            return WMR_STATUS_BAD_OUTPUT;
-        }
-    }
-    for (index = 0; index < WMR_NVELOCITY; ++index) {
-        if (!isfinite(result.surface[index]) || !isfinite(result.velocity_error[index])) {
-            return WMR_STATUS_BAD_OUTPUT;
-        }
-    }
-    for (index = 0; index < WMR_NQE; ++index) {
-        if (!isfinite(result.tracking_error[index])) {
-            return WMR_STATUS_BAD_OUTPUT;
-        }
-    }
-    if (!isfinite(saturated)) {
-        return WMR_STATUS_BAD_OUTPUT;
-    }
     controller->integral_v = state_next[WMR_CONTROLLER_STATE_INTEGRAL_V];
     controller->integral_w = state_next[WMR_CONTROLLER_STATE_INTEGRAL_W];
     controller->gamma_1 = state_next[WMR_CONTROLLER_STATE_GAMMA_1];

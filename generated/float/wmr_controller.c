@@ -9,6 +9,7 @@
 #include <stddef.h>
 
 #include "wmr_controller.h"
+#include "wmr_input_guard.h"
 
 /* One element's allowed interval; low_open: the value must be > low. */
 typedef struct wmr_limit {
@@ -68,9 +69,8 @@ static const wmr_limit wmr_limits_parameters[WMR_NP_CONTROLLER] = {
     {0.0f, 100000000.0f, 1}, /* sample_period */
 };
 
-/* 0: inside, 1: out of range, 2: not finite.  One comparison pair passes
- * every good value (NaN fails every comparison), so only a failing element
- * pays for the classification: the guard runs every sample. */
+/* 0: inside, 1: out of range, 2: not finite.  The classification of a sample
+ * the fast test refused: which fault, exactly as sim/safe_step.py says. */
 static int wmr_check_vector(const float *values, const wmr_limit *limits, int count)
 {
     int index, out_of_range = 0;
@@ -89,11 +89,13 @@ static int wmr_check_vector(const float *values, const wmr_limit *limits, int co
     return out_of_range;
 }
 
-int wmr_controller_check_inputs(const float pose[WMR_NPOSE],
-                                const float velocity[WMR_NVELOCITY],
-                                const float reference[WMR_NREF],
-                                const float state[WMR_NZ],
-                                const float parameters[WMR_NP_CONTROLLER])
+/* The status of a sample the fast test refused: NOT_FINITE if any element is
+ * NaN/Inf, else OUT_OF_RANGE if any is outside, else OK (a -0.0). */
+static int wmr_classify_inputs(const float pose[WMR_NPOSE],
+                               const float velocity[WMR_NVELOCITY],
+                               const float reference[WMR_NREF],
+                               const float state[WMR_NZ],
+                               const float parameters[WMR_NP_CONTROLLER])
 {
     const float *vectors[5];
     const wmr_limit *limits[5];
@@ -105,17 +107,27 @@ int wmr_controller_check_inputs(const float pose[WMR_NPOSE],
     limits[2] = wmr_limits_reference; limits[3] = wmr_limits_state;
     limits[4] = wmr_limits_parameters;
     for (index = 0; index < 5; ++index) {
-        int found;
-        if (vectors[index] == NULL) {
-            return WMR_STATUS_BAD_ARGUMENT;
-        }
-        found = wmr_check_vector(vectors[index], limits[index], counts[index]);
-        if (found > worst) {
-            worst = found;
-        }
+        const int found = wmr_check_vector(vectors[index], limits[index], counts[index]);
+        worst = found > worst ? found : worst;
     }
     return worst == 2 ? WMR_STATUS_NOT_FINITE
          : worst == 1 ? WMR_STATUS_OUT_OF_RANGE : WMR_STATUS_OK;
+}
+
+int wmr_controller_check_inputs(const float pose[WMR_NPOSE],
+                                const float velocity[WMR_NVELOCITY],
+                                const float reference[WMR_NREF],
+                                const float state[WMR_NZ],
+                                const float parameters[WMR_NP_CONTROLLER])
+{
+    if (pose == NULL || velocity == NULL || reference == NULL || state == NULL
+            || parameters == NULL) {
+        return WMR_STATUS_BAD_ARGUMENT;
+    }
+    if (wmr_inputs_plainly_valid(pose, velocity, reference, state, parameters)) {
+        return WMR_STATUS_OK;
+    }
+    return wmr_classify_inputs(pose, velocity, reference, state, parameters);
 }
 
 void wmr_controller_zero_output(wmr_controller_output *output)
