@@ -3,11 +3,14 @@
 (QEMU mps2-an386, -icount shift=0: retired instructions, not cycles).
 
 Prints instructions per ASMC step (typed API, raw CasADi step, hand-written
-float step) on the inputs of recorded closed-loop "eight" runs, then flash,
-RAM and stack of the closed-loop firmware, and the controller's own code
-size. Run from the repository root: .venv/bin/python mcu/bench/mcu_report.py
-Exit status 1 if the budget (<= 1200 instructions, <= 1.1x hand-written) is
-missed, so it can gate CI."""
+float step, and the input guard wmr_controller_check_inputs alone) on the
+inputs of recorded closed-loop "eight" runs, then flash, RAM and stack of the
+closed-loop firmware, and the controller's own code size, then one verdict
+per target of issue 5. Run from the repository root:
+.venv/bin/python mcu/bench/mcu_report.py (bench/mcu_report.py runs it for
+`make bench`). Exit status 1 if the instruction budget (<= 1200 per typed
+step, <= 1.1x hand-written) or the no-double check is missed, so it can gate
+CI."""
 from __future__ import annotations
 
 import re
@@ -26,6 +29,7 @@ from model.config import scenario  # noqa: E402
 
 BUDGET_INSN = 1200
 BUDGET_RATIO = 1.1
+BUDGET_FLASH = 8 * 1024  # controller code including the float libm it pulls in [B]
 
 
 def sh(*cmd, cwd=MCU):
@@ -52,6 +56,7 @@ def main():
     sh("make", "-s", "pil")
     build = MCU / "build"
     ok = True
+    typed, ratios, raw_ratios = {}, {}, {}
     with tempfile.TemporaryDirectory() as folder:
         print("== instructions per ASMC step (mean, max over every 60th sample of a 60 s eight)")
         for preset in ("paper", "realistic"):
@@ -66,10 +71,11 @@ def main():
                 means[name] = int(line.group(1))
                 print(f"  {preset:9s} {name:11s} mean {line.group(1):>5s}  max {line.group(2):>5s}"
                       f"  min {line.group(3):>5s}")
-            ratio = means["typed"] / means["handwritten"]
-            print(f"  {preset:9s} typed / hand-written = {ratio:.2f}"
-                  f"   raw / hand-written = {means['raw'] / means['handwritten']:.2f}")
-            ok &= means["typed"] <= BUDGET_INSN and ratio <= BUDGET_RATIO
+            typed[preset] = means["typed"]
+            ratios[preset] = means["typed"] / means["handwritten"]
+            raw_ratios[preset] = means["raw"] / means["handwritten"]
+            print(f"  {preset:9s} typed / hand-written = {ratios[preset]:.2f}"
+                  f"   raw / hand-written = {raw_ratios[preset]:.2f}")
 
         print("== closed-loop firmware (control task + typed ASMC + generated float plant), eight")
         config = scenario("eight", controller="asmc", preset="realistic").with_values(
@@ -95,9 +101,30 @@ def main():
     print("  " + static.replace("\n", "\n  ").rstrip())
     nodouble = subprocess.run(["./check_no_double.sh", str(elf)], cwd=MCU, capture_output=True, text=True)
     print("  " + nodouble.stdout.strip().splitlines()[0])
-    ok &= nodouble.returncode == 0
-    print(f"== budget (<= {BUDGET_INSN} instructions and <= {BUDGET_RATIO}x hand-written): "
-          + ("MET" if ok else "NOT MET"))
+
+    def verdict(met):
+        return "MET" if met else "NOT MET"
+
+    def per_preset(values, form):
+        return ", ".join(f"{preset} {form.format(value)}" for preset, value in values.items())
+
+    print("== budget (issue 5), typed float ASMC step on the Cortex-M4F")
+    met = {"insn": max(typed.values()) <= BUDGET_INSN,
+           "ratio": max(ratios.values()) <= BUDGET_RATIO,
+           "flash": controller + libm <= BUDGET_FLASH,
+           "double": nodouble.returncode == 0}
+    print(f"  mean instructions per typed step <= {BUDGET_INSN}: "
+          f"{per_preset(typed, '{}')}: {verdict(met['insn'])}")
+    print(f"  typed step <= {BUDGET_RATIO}x the hand-written float step (which has no input or"
+          f" output guard): {per_preset(ratios, '{:.2f}x')}: {verdict(met['ratio'])}")
+    print(f"    (same work without the guard, raw generated / hand-written: "
+          f"{per_preset(raw_ratios, '{:.2f}x')})")
+    print(f"  controller flash incl. its float libm <= {BUDGET_FLASH} B: {controller + libm} B:"
+          f" {verdict(met['flash'])} (not part of the exit status)")
+    print(f"  no double arithmetic linked: {verdict(met['double'])}")
+    ok = met["insn"] and met["ratio"] and met["double"]
+    print(f"== budget (<= {BUDGET_INSN} instructions and <= {BUDGET_RATIO}x hand-written,"
+          f" no double): {verdict(ok)}")
     return 0 if ok else 1
 
 

@@ -1,0 +1,19 @@
+"""Cortex-M4F cost of the typed float ASMC step, for ``make bench``: runs mcu/bench/mcu_report.py.
+
+It prints the instructions per step, flash, RAM, stack and one verdict per target
+of issue 5 (<= 1200 instructions per step, <= 1.1x the hand-written float step).
+This wrapper exits 0 on a missed budget, like the other bench scripts, so
+``make bench`` still runs the rest; mcu/bench/mcu_report.py itself exits 1 then,
+for a CI gate.
+"""
+import runpy
+import sys
+from pathlib import Path
+
+REPORT = Path(__file__).resolve().parents[1] / "mcu" / "bench" / "mcu_report.py"
+
+if __name__ == "__main__":
+    try:
+        runpy.run_path(str(REPORT), run_name="__main__")
+    except SystemExit as done:
+        sys.exit(0 if done.code in (0, 1) else done.code)   # 1 = budget missed, printed
