@@ -207,9 +207,10 @@ def test_hardening_c_api_limits_are_exact_at_every_boundary(harnesses, precision
                     inputs = {k: v.copy() for k, v in nominal().items()}
                     inputs[label][index] = value
                     cases.append((kind, label, index, value, inputs))
-    lines = [" ".join([line(kind, inputs).split()[0]]
-                      + [real_text(v) for v in [*nominal()["parameters"], 3.0, 4.0]]
-                      + [real_text(v) for n in INPUT_NAMES for v in inputs[n]])
+    # As line() writes them, but keeping the sign of a NaN.
+    init = [*nominal()["parameters"], 3.0, 4.0]
+    lines = [" ".join([str(KINDS[kind]), *map(real_text, init),
+                       *(real_text(v) for n in INPUT_NAMES for v in inputs[n])])
              for kind, _, _, _, inputs in cases]
     steps = {kind: SafeStep(kind) for kind in KINDS}
     seen = set()
