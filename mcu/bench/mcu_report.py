@@ -29,6 +29,7 @@ from model.config import scenario  # noqa: E402
 
 BUDGET_INSN = 1200
 BUDGET_RATIO = 1.1
+BUDGET_STACK = 512
 BUDGET_FLASH = 8 * 1024  # controller code including the float libm it pulls in [B]
 
 
@@ -99,6 +100,16 @@ def main():
                 *[str(p.with_suffix(".ci")) for p in map(Path, re.findall(
                     r"^LOAD (\S+\.o)$", (build / "pil_closed_loop.map").read_text(), re.M))])
     print("  " + static.replace("\n", "\n  ").rstrip())
+    # The controller's own share: the deepest path below its step (the fault
+    # path included), apart from the firmware's main, task and HAL frames.
+    below_step = sh("python3", "./stack_graph.py", "--root", "wmr_asmc_controller_step",
+                    *[str(p.with_suffix(".ci")) for p in map(Path, re.findall(
+                        r"^LOAD (\S+\.o)$", (build / "pil_closed_loop.map").read_text(), re.M))])
+    controller_stack = int(re.search(r"stack_static_worst_bytes=(\d+)", below_step).group(1))
+    unknown = re.search(r"stack_static_unknown\(counted 0\)=(\S*)", below_step)
+    print(f"  controller stack (static bound below wmr_asmc_controller_step): {controller_stack} B"
+          f" + the float libm frames ({unknown.group(1) if unknown else 'none'}, not built with"
+          f" -fstack-usage)")
     nodouble = subprocess.run(["./check_no_double.sh", str(elf)], cwd=MCU, capture_output=True, text=True)
     print("  " + nodouble.stdout.strip().splitlines()[0])
 
@@ -121,6 +132,9 @@ def main():
           f"{per_preset(raw_ratios, '{:.2f}x')})")
     print(f"  controller flash incl. its float libm <= {BUDGET_FLASH} B: {controller + libm} B:"
           f" {verdict(met['flash'])} (not part of the exit status)")
+    print(f"  controller stack <= {BUDGET_STACK} B: {controller_stack} B + libm frames:"
+          f" {verdict(controller_stack <= BUDGET_STACK)} (whole firmware, painted: see above;"
+          f" not part of the exit status)")
     print(f"  no double arithmetic linked: {verdict(met['double'])}")
     ok = met["insn"] and met["ratio"] and met["double"]
     print(f"== budget (<= {BUDGET_INSN} instructions and <= {BUDGET_RATIO}x hand-written,"
