@@ -5,8 +5,8 @@ the voltage limit, anti-windup and the Gamma_hat and integral bounds are all
 inside the generated ``wmr_<kind>_step`` (from the symbolic model); the API
 adds only what a symbolic Function cannot: input validation with a fault
 status, a safe all-zero output, and the controller state left untouched on a
-fault.  The limits and status codes are those of :mod:`sim.safe_step`, the
-Python form of the same guard, so the two cannot disagree.
+fault.  The limits and status codes are those of :mod:`model.limits`, which the
+Python guard (:mod:`sim.safe_step`) uses too, so the two cannot disagree.
 
 The guard runs every sample, so its common case is cheap: ``wmr_input_guard.h``
 holds a straight-line test of all input elements (parameters included), one
@@ -24,15 +24,15 @@ import re
 import struct
 
 from model import functions, names
-from sim import safe_step
+from model import limits as input_limits
 
 from . import descriptions
 from .dimensions import enum_name
 
 __all__ = ["common_files", "controller_files", "STATUS_NAMES"]
 
-#: Status codes: those of sim.safe_step.Status, plus BAD_ARGUMENT for C only.
-STATUS_NAMES = {status.name: int(status) for status in safe_step.Status}
+#: Status codes: those of model.limits.Status, plus BAD_ARGUMENT for C only.
+STATUS_NAMES = {status.name: int(status) for status in input_limits.Status}
 STATUS_NAMES["BAD_ARGUMENT"] = max(STATUS_NAMES.values()) + 1
 
 _STATUS_TEXT = {
@@ -43,7 +43,7 @@ _STATUS_TEXT = {
     "BAD_ARGUMENT": "a NULL pointer, or a controller that init did not accept",
 }
 
-#: Inputs checked by the step, in the order of sim.safe_step.INPUT_NAMES.
+#: Inputs checked by the step, in the order of model.limits.INPUT_NAMES.
 _VECTOR_SIZES = {"pose": "WMR_NPOSE", "velocity": "WMR_NVELOCITY", "reference": "WMR_NREF",
                  "state": "WMR_NZ", "parameters": "WMR_NP_CONTROLLER"}
 #: input -> (element names, enum prefix of wmr_dimensions.h)
@@ -104,9 +104,9 @@ def _fast_test(label: str, name: str, limits: tuple[float, float, bool], real: s
 def _fast_tests(real: str) -> str:
     """The conjunction of every input element's fast test, one line each."""
     lines = []
-    for label in safe_step.INPUT_NAMES:
+    for label in input_limits.INPUT_NAMES:
         element_names = _GROUPS[label][0]
-        for name, limits in zip(element_names, safe_step.INPUT_LIMITS[label]):
+        for name, limits in zip(element_names, input_limits.INPUT_LIMITS[label]):
             low, high, low_open = limits
             bracket = "(" if low_open else "["
             lines.append(f"{_fast_test(label, name, limits, real)} /* {bracket}{low:g}, {high:g}] */")
@@ -116,13 +116,13 @@ def _fast_tests(real: str) -> str:
 def _limits_table(real: str) -> str:
     """Static const limit tables (read-only data, no mutable state)."""
     lines = []
-    for label in safe_step.INPUT_NAMES:
-        entries = safe_step.INPUT_LIMITS[label]
+    for label in input_limits.INPUT_NAMES:
+        entries = input_limits.INPUT_LIMITS[label]
         lines.append(f"static const wmr_limit wmr_limits_{label}[{_VECTOR_SIZES[label]}] = {{")
         element_names = _GROUPS[label][0]
         for name, (low, high, low_open) in zip(element_names, entries):
             if not (math.isfinite(low) and math.isfinite(high)):
-                raise ValueError(f"sim.safe_step.INPUT_LIMITS[{label!r}] {name}: limits must be finite")
+                raise ValueError(f"model.limits.INPUT_LIMITS[{label!r}] {name}: limits must be finite")
             lines.append(f"    {{{_literal(low, real)}, {_literal(high, real)}, "
                          f"{1 if low_open else 0}}}, /* {name} */")
         lines.append("};")
@@ -131,10 +131,10 @@ def _limits_table(real: str) -> str:
 
 def _limits_comment() -> str:
     lines = []
-    for label in safe_step.INPUT_NAMES:
+    for label in input_limits.INPUT_NAMES:
         element_names = _GROUPS[label][0]
         parts = []
-        for name, (low, high, low_open) in zip(element_names, safe_step.INPUT_LIMITS[label]):
+        for name, (low, high, low_open) in zip(element_names, input_limits.INPUT_LIMITS[label]):
             parts.append(f"{name} {'(' if low_open else '['}{low:g}, {high:g}]")
         text = ", ".join(parts)
         # wrap at ~90 columns
@@ -187,7 +187,7 @@ COMMON_HEADER = r"""#ifndef WMR_GENERATED_CONTROLLER_H
  *
  * Input limits (element-wise; NaN and +-Inf are always rejected, before any
  * range test; "(" means the bound itself is excluded). Identical to
- * sim/safe_step.py INPUT_LIMITS:
+ * model/limits.py INPUT_LIMITS:
 @LIMITS@
  */
 
@@ -236,7 +236,7 @@ typedef struct wmr_limit {
 @TABLES@
 
 /* 0: inside, 1: out of range, 2: not finite.  The classification of a sample
- * the fast test refused: which fault, exactly as sim/safe_step.py says. */
+ * the fast test refused: which fault, exactly as model/limits.py says. */
 static int wmr_check_vector(const @REAL@ *values, const wmr_limit *limits, int count)
 {
     int index, out_of_range = 0;

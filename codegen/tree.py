@@ -44,7 +44,7 @@ def _api_banner(precision: str, file_name: str) -> str:
             "and regenerate.\n"
             f" * Contents: typed controller API ({file_name}), fixed template of codegen/api.py\n"
             " * Model functions: wmr_smc_step, wmr_asmc_step of model.functions.build_all();\n"
-            " *   input limits and status codes from sim/safe_step.py\n"
+            " *   input limits and status codes from model/limits.py\n"
             f" * Precision: {precision} (casadi_real = {emit.PRECISIONS[precision]}, "
             "casadi_int = int)\n"
             f" * Generator: CasADi {ca.__version__}\n"

@@ -3,4 +3,4 @@
 Builds Functions only: no files are written and nothing is built at import.
 """
 
-__all__ = ["names", "parameters", "config", "functions"]
+__all__ = ["names", "parameters", "config", "functions", "limits"]
