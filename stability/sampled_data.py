@@ -137,16 +137,21 @@ def _first_crossing(radius, lowest=1e-6, highest=10.0, points=120, steps=50) -> 
         if radius(period) >= 1.0:
             if previous is None:
                 return 0.0
-            low, high = previous, period
-            for _ in range(steps):
-                middle = math.sqrt(low * high)
-                if radius(middle) < 1.0:
-                    low = middle
-                else:
-                    high = middle
-            return low
+            return _last_stable(radius, previous, period, steps)
         previous = period
     return math.inf
+
+
+def _last_stable(radius, low: float, high: float, steps: int) -> float:
+    """Geometric bisection between a stable ``low`` and an unstable ``high``
+    (radius < 1 at low, >= 1 at high); the stable end after ``steps`` halvings."""
+    for _ in range(steps):
+        middle = math.sqrt(low * high)
+        if radius(middle) < 1.0:
+            low = middle
+        else:
+            high = middle
+    return low
 
 
 def max_sample_period(config: Config, gamma=None) -> float:
@@ -192,13 +197,7 @@ def critical_gain(config: Config, period: float) -> float:
         low, high = high, 2 * high
         if high > 1e9:
             return math.inf
-    for _ in range(40):
-        middle = math.sqrt(low * high)
-        if radius(middle) < 1.0:
-            low = middle
-        else:
-            high = middle
-    return low
+    return _last_stable(radius, low, high, 40)
 
 
 def control_rate_warning(config: Config) -> str | None:
