@@ -15,6 +15,15 @@ static float sat(float s, float eps)
     return x > 1.0f ? 1.0f : (x < -1.0f ? -1.0f : x);
 }
 
+/* Inline comparisons, not newlib's fminf/fmaxf: on the M4 each of those is
+ * a call that classifies both operands (__fpclassifyf), ~30 instructions,
+ * which no embedded engineer pays for a clamp. NaN passes through (the
+ * guard's output check then refuses it). */
+static float clip(float value, float low, float high)
+{
+    return value < low ? low : (value > high ? high : value);
+}
+
 /* Rate that would push |value| past bound is zeroed (bound 0 = none). */
 static float hold_inside(float rate, float value, float bound)
 {
@@ -74,7 +83,7 @@ void hw_asmc_step(const float pose[HW_POSE], const float velocity[HW_VELOCITY],
         demanded[i] = to_volt * tau[i] + emf * wheel[i];
         volt[i] = demanded[i];
         if (vmax > 0.0f) {
-            volt[i] = fminf(fmaxf(demanded[i], -vmax), vmax);
+            volt[i] = clip(demanded[i], -vmax, vmax);
             saturated |= fabsf(demanded[i]) > vmax;
         }
     }
@@ -104,10 +113,10 @@ void hw_asmc_step(const float pose[HW_POSE], const float velocity[HW_VELOCITY],
     for (int i = 0; i < 2; ++i) {
         const float ilim = p[P_ILIM1 + i], gmax = p[P_GMAX1 + i];
         if (ilim > 0.0f) {
-            out->state_next[i] = fminf(fmaxf(out->state_next[i], -ilim), ilim);
+            out->state_next[i] = clip(out->state_next[i], -ilim, ilim);
         }
         if (gmax > 0.0f) {
-            out->state_next[2 + i] = fminf(out->state_next[2 + i], gmax);
+            out->state_next[2 + i] = out->state_next[2 + i] > gmax ? gmax : out->state_next[2 + i];
         }
     }
 
