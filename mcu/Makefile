@@ -83,6 +83,7 @@ GEN_ASMC_OBJ := $(BUILD)/gen/wmr_asmc_controller.o $(BUILD)/gen/wmr_controller.o
                 $(BUILD)/gen/wmr_asmc_step.o $(BUILD)/bench/step_typed.o
 BENCH_OBJ := $(BUILD)/bench/step_bench.o $(BUILD)/bench/step_handwritten.o \
              $(BUILD)/bench/handwritten/asmc_step.o $(BUILD)/bench/step_raw_casadi.o \
+             $(BUILD)/bench/step_handwritten_guarded.o $(BUILD)/bench/handwritten/asmc_guarded.o \
              $(BUILD)/pil/replay_reader.o $(GEN_ASMC_OBJ)
 
 $(BUILD)/bench/%.o $(BUILD)/pil/%.o: CFLAGS += -Ipil -Ibench -I$(GEN_DIR) -I$(GEN_DIR)/..

@@ -3,14 +3,15 @@
 (QEMU mps2-an386, -icount shift=0: retired instructions, not cycles).
 
 Prints instructions per ASMC step (typed API, raw CasADi step, hand-written
-float step, and the input guard wmr_controller_check_inputs alone) on the
+float step, the hand-written step behind a hand-written guard with the typed
+API's semantics, and the guards alone) on the
 inputs of recorded closed-loop "eight" runs, then flash, RAM and stack of the
 closed-loop firmware, and the controller's own code size, then one verdict
 per target of issue 5. Run from the repository root:
 .venv/bin/python mcu/bench/mcu_report.py (bench/mcu_report.py runs it for
 `make bench`). Exit status 1 if the instruction budget (<= 1200 per typed
-step, <= 1.1x hand-written) or the no-double check is missed, so it can gate
-CI."""
+step, <= 1.1x the hand-written guarded step: both check all 40 inputs and the
+outputs every sample) or the no-double check is missed, so it can gate CI."""
 from __future__ import annotations
 
 import re
@@ -57,7 +58,8 @@ def main():
     sh("make", "-s", "pil")
     build = MCU / "build"
     ok = True
-    typed, ratios, raw_ratios = {}, {}, {}
+    typed, ratios, raw_ratios, unguarded_ratios = {}, {}, {}, {}
+    mismatches = 0
     with tempfile.TemporaryDirectory() as folder:
         print("== instructions per ASMC step (mean, max over every 60th sample of a 60 s eight)")
         for preset in ("paper", "realistic"):
@@ -67,16 +69,28 @@ def main():
             replay_io.write_inputs(path, config.controller_vector(), replay_io.record_inputs(config))
             text = sh("./run.sh", str(build / "step_bench.elf"), str(path), "60")
             means = {}
-            for name in ("typed", "raw", "handwritten", "guard"):
+            labels = {"typed": "typed API (guarded)",
+                      "handwritten_guarded": "hand-written guarded",
+                      "raw": "raw generated",
+                      "handwritten": "hand-written",
+                      "typed_fast_guard": "typed guard alone",
+                      "handwritten_guard": "hand-written guard alone",
+                      "guard": "check_inputs alone"}
+            for name, label in labels.items():
                 line = re.search(rf"^{name}_insn_mean=(\d+) max=(\d+) min=(\d+)", text, re.M)
                 means[name] = int(line.group(1))
-                print(f"  {preset:9s} {name:11s} mean {line.group(1):>5s}  max {line.group(2):>5s}"
+                print(f"  {preset:9s} {label:24s} mean {line.group(1):>5s}  max {line.group(2):>5s}"
                       f"  min {line.group(3):>5s}")
+            mismatches += int(value(text, "status_mismatches"))
             typed[preset] = means["typed"]
-            ratios[preset] = means["typed"] / means["handwritten"]
+            ratios[preset] = means["typed"] / means["handwritten_guarded"]
+            unguarded_ratios[preset] = means["typed"] / means["handwritten"]
             raw_ratios[preset] = means["raw"] / means["handwritten"]
-            print(f"  {preset:9s} typed / hand-written = {ratios[preset]:.2f}"
-                  f"   raw / hand-written = {raw_ratios[preset]:.2f}")
+            print(f"  {preset:9s} typed / hand-written guarded = {ratios[preset]:.2f}"
+                  f" (like for like; statuses differ on {value(text, 'status_mismatches')} of"
+                  f" {value(text, 'records_measured')} samples)")
+            print(f"  {preset:9s} unguarded: raw / hand-written = {raw_ratios[preset]:.2f}"
+                  f"   (typed / hand-written unguarded = {unguarded_ratios[preset]:.2f}, unlike work)")
 
         print("== closed-loop firmware (control task + typed ASMC + generated float plant), eight")
         config = scenario("eight", controller="asmc", preset="realistic").with_values(
@@ -121,15 +135,16 @@ def main():
 
     print("== budget (issue 5), typed float ASMC step on the Cortex-M4F")
     met = {"insn": max(typed.values()) <= BUDGET_INSN,
-           "ratio": max(ratios.values()) <= BUDGET_RATIO,
+           "ratio": max(ratios.values()) <= BUDGET_RATIO and mismatches == 0,
            "flash": controller + libm <= BUDGET_FLASH,
            "double": nodouble.returncode == 0}
     print(f"  mean instructions per typed step <= {BUDGET_INSN}: "
           f"{per_preset(typed, '{}')}: {verdict(met['insn'])}")
-    print(f"  typed step <= {BUDGET_RATIO}x the hand-written float step (which has no input or"
-          f" output guard): {per_preset(ratios, '{:.2f}x')}: {verdict(met['ratio'])}")
-    print(f"    (same work without the guard, raw generated / hand-written: "
-          f"{per_preset(raw_ratios, '{:.2f}x')})")
+    print(f"  typed step <= {BUDGET_RATIO}x the hand-written guarded float step (same guard"
+          f" semantics, same statuses): {per_preset(ratios, '{:.2f}x')}: {verdict(met['ratio'])}")
+    print(f"    (without any guard, raw generated / hand-written: "
+          f"{per_preset(raw_ratios, '{:.2f}x')}; typed / unguarded hand-written, unlike work: "
+          f"{per_preset(unguarded_ratios, '{:.2f}x')})")
     print(f"  controller flash incl. its float libm <= {BUDGET_FLASH} B: {controller + libm} B:"
           f" {verdict(met['flash'])} (not part of the exit status)")
     print(f"  controller stack <= {BUDGET_STACK} B: {controller_stack} B + libm frames:"
@@ -137,7 +152,7 @@ def main():
           f" not part of the exit status)")
     print(f"  no double arithmetic linked: {verdict(met['double'])}")
     ok = met["insn"] and met["ratio"] and met["double"]
-    print(f"== budget (<= {BUDGET_INSN} instructions and <= {BUDGET_RATIO}x hand-written,"
+    print(f"== budget (<= {BUDGET_INSN} instructions and <= {BUDGET_RATIO}x hand-written guarded,"
           f" no double): {verdict(ok)}")
     return 0 if ok else 1
 

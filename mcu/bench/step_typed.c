@@ -6,6 +6,7 @@
 
 #include "step_under_test.h"
 #include "wmr_asmc_controller.h"
+#include "wmr_input_guard.h"
 
 static wmr_asmc_controller s_controller;
 static const float *s_parameters; /* what s_controller was initialised with */
@@ -32,6 +33,21 @@ void step_guard_only(void *arg)
     const step_call_t *c = arg;
     s_status = wmr_controller_check_inputs(c->input->pose, c->input->velocity,
                                            c->input->reference, c->input->state, c->parameters);
+}
+
+/* The per-sample fast test inlined in the typed step (a good sample pays
+ * only this), the like-for-like partner of step_handwritten_guard_only. */
+void step_typed_fast_guard_only(void *arg)
+{
+    const step_call_t *c = arg;
+    s_status = wmr_inputs_plainly_valid(c->input->pose, c->input->velocity,
+                                        c->input->reference, c->input->state, c->parameters)
+                   ? WMR_STATUS_OK : -1;
+}
+
+int step_typed_status(void)
+{
+    return s_status;
 }
 
 void step_typed_prepare(const float *parameters, const float gamma0[2])

@@ -20,5 +20,13 @@ void step_raw(void *call);         /* CasADi wmr_asmc_step itself, no guard */
 void step_typed_core(void *call);
 void step_guard_only(void *call); /* wmr_controller_check_inputs alone */
 void step_typed_prepare(const float *parameters, const float gamma0[2]);
+int step_typed_status(void);               /* status of the last typed call */
+void step_typed_fast_guard_only(void *call); /* the typed step's inlined input test alone */
+/* The hand-written step behind a hand-written guard with the typed API's
+ * semantics (bench/handwritten/asmc_guarded.h): the like-for-like partner of
+ * step_typed_core. */
+void step_handwritten_guarded_core(void *call);
+void step_handwritten_guard_only(void *call); /* its input test alone */
+int step_handwritten_guarded_status(void);    /* status of the last guarded call */
 
 #endif

@@ -1,0 +1,139 @@
+#include "asmc_guarded.h"
+
+#include <math.h>
+#include <string.h>
+
+/* Limits of model/limits.py (all exact in float). */
+#define POSE_MAX 1e6f         /* |x|, |y| [m], |theta| [rad], measured and reference */
+#define SPEED_MAX 1e3f        /* |v| [m/s], |w| [rad/s], measured and reference */
+#define ACCELERATION_MAX 1e6f /* |v_r'| [m/s^2], |w_r'| [rad/s^2] */
+#define STATE_MAX 1e6f        /* |integral|, |Gamma_hat| */
+#define PARAMETER_MAX 1e8f
+
+/* Plain float comparisons: any comparison with NaN is false, so a NaN fails
+ * every test below, and +-Inf is beyond every limit; no separate finiteness
+ * test is needed on the good path. -0.0 compares equal to 0, so it passes a
+ * closed lower bound [0, ...] and fails an open one (0, ...], as in
+ * model/limits.py. */
+static inline int within(float value, float limit)
+{
+    return fabsf(value) <= limit;
+}
+
+static inline int positive(float value) /* (0, PARAMETER_MAX] */
+{
+    return value > 0.0f && value <= PARAMETER_MAX;
+}
+
+static inline int nonnegative(float value) /* [0, PARAMETER_MAX] */
+{
+    return value >= 0.0f && value <= PARAMETER_MAX;
+}
+
+int hw_inputs_valid(const float pose[HW_POSE], const float velocity[HW_VELOCITY],
+                    const float reference[HW_REFERENCE], const float state[HW_STATE],
+                    const float p[HW_PARAMETERS])
+{
+    /* Straight-line, one test per element in the orders of model/names.py;
+     * runs every sample, so no loop over a limits table. */
+    return within(pose[0], POSE_MAX) && within(pose[1], POSE_MAX) && within(pose[2], POSE_MAX)
+        && within(velocity[0], SPEED_MAX) && within(velocity[1], SPEED_MAX)
+        && within(reference[0], POSE_MAX) && within(reference[1], POSE_MAX)
+        && within(reference[2], POSE_MAX)
+        && within(reference[3], SPEED_MAX) && within(reference[4], SPEED_MAX)
+        && within(reference[5], ACCELERATION_MAX) && within(reference[6], ACCELERATION_MAX)
+        && within(state[0], STATE_MAX) && within(state[1], STATE_MAX)
+        && within(state[2], STATE_MAX) && within(state[3], STATE_MAX)
+        && positive(p[0])     /* mass */
+        && positive(p[1])     /* inertia */
+        && positive(p[2])     /* wheel_separation */
+        && positive(p[3])     /* wheel_radius */
+        && positive(p[4])     /* armature_resistance */
+        && positive(p[5])     /* torque_constant */
+        && nonnegative(p[6])  /* back_emf_constant */
+        && positive(p[7])     /* gear_ratio */
+        && nonnegative(p[8])  /* voltage_limit */
+        && positive(p[9])     /* k1 */
+        && positive(p[10])    /* k2 */
+        && positive(p[11])    /* k3 */
+        && positive(p[12])    /* beta */
+        && positive(p[13])    /* epsilon */
+        && nonnegative(p[14]) /* switching_gain_1 */
+        && nonnegative(p[15]) /* switching_gain_2 */
+        && positive(p[16])    /* rho_1 */
+        && positive(p[17])    /* rho_2 */
+        && nonnegative(p[18]) /* gamma_max_1 */
+        && nonnegative(p[19]) /* gamma_max_2 */
+        && nonnegative(p[20]) /* integral_limit_1 */
+        && nonnegative(p[21]) /* integral_limit_2 */
+        && p[22] >= 0.0f && p[22] <= 1.0f /* anti_windup */
+        && positive(p[23]);   /* sample_period */
+}
+
+static int all_finite(const float *values, int count)
+{
+    for (int i = 0; i < count; ++i) {
+        if (!isfinite(values[i])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* Only a refused sample gets here: NaN/Inf anywhere outranks a range fault. */
+static int refusal_status(const float pose[HW_POSE], const float velocity[HW_VELOCITY],
+                          const float reference[HW_REFERENCE], const float state[HW_STATE],
+                          const float p[HW_PARAMETERS])
+{
+    const int finite = all_finite(pose, HW_POSE) && all_finite(velocity, HW_VELOCITY)
+                    && all_finite(reference, HW_REFERENCE) && all_finite(state, HW_STATE)
+                    && all_finite(p, HW_PARAMETERS);
+    return finite ? HW_STATUS_OUT_OF_RANGE : HW_STATUS_NOT_FINITE;
+}
+
+static int fault(hw_guarded_out_t *out, int status)
+{
+    memset(out, 0, sizeof *out);
+    return status;
+}
+
+int hw_asmc_guarded_step(float state[HW_STATE], const float pose[HW_POSE],
+                         const float velocity[HW_VELOCITY], const float reference[HW_REFERENCE],
+                         const float p[HW_PARAMETERS], hw_guarded_out_t *out)
+{
+    if (!hw_inputs_valid(pose, velocity, reference, state, p)) {
+        return fault(out, refusal_status(pose, velocity, reference, state, p));
+    }
+    hw_asmc_out_t r;
+    hw_asmc_step(pose, velocity, reference, state, p, &r);
+    /* x - x is exactly +0 for a finite x and NaN for NaN or +-Inf, and a sum
+     * of +0 stays +0: one exact test of all 15 float outputs (saturated is
+     * built from an int, finite by construction). */
+    const float zero = (r.torque_nm[0] - r.torque_nm[0]) + (r.torque_nm[1] - r.torque_nm[1])
+                     + (r.voltage_v[0] - r.voltage_v[0]) + (r.voltage_v[1] - r.voltage_v[1])
+                     + (r.state_next[0] - r.state_next[0]) + (r.state_next[1] - r.state_next[1])
+                     + (r.state_next[2] - r.state_next[2]) + (r.state_next[3] - r.state_next[3])
+                     + (r.surface[0] - r.surface[0]) + (r.surface[1] - r.surface[1])
+                     + (r.velocity_error[0] - r.velocity_error[0])
+                     + (r.velocity_error[1] - r.velocity_error[1])
+                     + (r.tracking_error[0] - r.tracking_error[0])
+                     + (r.tracking_error[1] - r.tracking_error[1])
+                     + (r.tracking_error[2] - r.tracking_error[2]);
+    if (!(zero == 0.0f)) {
+        return fault(out, HW_STATUS_BAD_OUTPUT);
+    }
+    for (int i = 0; i < 2; ++i) {
+        out->torque_nm[i] = r.torque_nm[i];
+        out->voltage_v[i] = r.voltage_v[i];
+        out->surface[i] = r.surface[i];
+        out->velocity_error[i] = r.velocity_error[i];
+    }
+    for (int i = 0; i < 3; ++i) {
+        out->tracking_error[i] = r.tracking_error[i];
+    }
+    out->saturated = r.saturated > 0.0f;
+    for (int i = 0; i < HW_STATE; ++i) {
+        state[i] = r.state_next[i];
+    }
+    return HW_STATUS_OK;
+}

@@ -1,0 +1,34 @@
+/* The hand-written guarded step (handwritten/asmc_guarded.c), timed the way
+ * step_typed_core times the typed API: the recorded state is forced into the
+ * caller-owned state (4 stores), then one guarded call with the parameters
+ * passed in, output into caller-owned static memory. */
+#include "handwritten/asmc_guarded.h"
+#include "step_under_test.h"
+
+static float s_state[HW_STATE];
+static hw_guarded_out_t s_out;
+static int s_status;
+
+void step_handwritten_guarded_core(void *arg)
+{
+    const step_call_t *c = arg;
+    s_state[0] = c->input->state[0];
+    s_state[1] = c->input->state[1];
+    s_state[2] = c->input->state[2];
+    s_state[3] = c->input->state[3];
+    s_status = hw_asmc_guarded_step(s_state, c->input->pose, c->input->velocity,
+                                    c->input->reference, c->parameters, &s_out);
+}
+
+/* The hand-written input test alone, beside step_guard_only. */
+void step_handwritten_guard_only(void *arg)
+{
+    const step_call_t *c = arg;
+    s_status = hw_inputs_valid(c->input->pose, c->input->velocity, c->input->reference,
+                               c->input->state, c->parameters) ? HW_STATUS_OK : -1;
+}
+
+int step_handwritten_guarded_status(void)
+{
+    return s_status;
+}
