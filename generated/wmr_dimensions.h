@@ -86,8 +86,8 @@ enum wmr_controller_parameter_index {
     WMR_CONTROLLER_PARAMETER_EPSILON = 13, /* boundary layer (29) [m/s, rad/s] */
     WMR_CONTROLLER_PARAMETER_SWITCHING_GAIN_1 = 14, /* SMC K1 (28) [m/s^2] */
     WMR_CONTROLLER_PARAMETER_SWITCHING_GAIN_2 = 15, /* SMC K2 (28) [rad/s^2] */
-    WMR_CONTROLLER_PARAMETER_RHO_1 = 16, /* adaptation gain (30) [1/m] */
-    WMR_CONTROLLER_PARAMETER_RHO_2 = 17, /* adaptation gain (30) [1/rad] */
+    WMR_CONTROLLER_PARAMETER_RHO_1 = 16, /* adaptation gain (30) [1/s^2] */
+    WMR_CONTROLLER_PARAMETER_RHO_2 = 17, /* adaptation gain (30) [1/s^2] */
     WMR_CONTROLLER_PARAMETER_GAMMA_MAX_1 = 18, /* bound on gamma_1 [m/s^2]; 0 = unbounded (paper) */
     WMR_CONTROLLER_PARAMETER_GAMMA_MAX_2 = 19, /* bound on gamma_2 [rad/s^2]; 0 = unbounded (paper) */
     WMR_CONTROLLER_PARAMETER_INTEGRAL_LIMIT_1 = 20, /* bound on |integral_v| [m]; 0 = unbounded (paper) */

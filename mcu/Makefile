@@ -94,10 +94,12 @@ $(BUILD)/pil/%.o: pil/%.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
 # Generated code: same flags, its own warnings are the generator's business
-# but double promotion stays an error.
+# but double promotion stays an error; without -fsingle-precision-constant,
+# so a double literal the float build let through would show in the no-double
+# check instead of being silently narrowed.
 $(BUILD)/gen/%.o: $(GEN_DIR)/%.c
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -I$(GEN_DIR) -c $< -o $@
+	$(CC) $(filter-out -fsingle-precision-constant,$(CFLAGS)) -I$(GEN_DIR) -c $< -o $@
 
 $(BUILD)/step_bench.elf: $(BENCH_OBJ) $(CORE_OBJ) mcu.ld
 	$(CC) $(LDFLAGS) -Wl,-Map=$(BUILD)/step_bench.map -o $@ $(filter %.o,$^) $(LDLIBS)
@@ -118,8 +120,11 @@ $(BUILD)/pil_closed_loop.elf: $(CLOSED_OBJ) $(CORE_OBJ) mcu.ld
 	$(CC) $(LDFLAGS) -Wl,-Map=$(BUILD)/pil_closed_loop.map -o $@ $(filter %.o,$^) $(LDLIBS)
 
 PIL_ELFS := $(BUILD)/pil_replay.elf $(BUILD)/step_bench.elf $(BUILD)/pil_closed_loop.elf
-.PHONY: pil
+.PHONY: pil check-double-pil
 pil: $(PIL_ELFS)
+# The firmware that runs the generated float controller links no double code.
+check-double-pil: $(PIL_ELFS)
+	@for elf in $^; do NM=$(NM) ./check_no_double.sh $$elf || exit 1; done
 
 # The same control task, plant world and generated float C on x86 (hal_host.c).
 HOST_CLOSED_SRC := pil/closed_loop_main.c pil/plant_world.c control_task.c hal_host.c \

@@ -188,7 +188,7 @@ def from_mapping(data: dict[str, Any]) -> Config:
     if not isinstance(data, dict):
         raise ConfigError("the configuration must be a TOML table")
     preset_name = data.get("preset", "paper")
-    if preset_name not in PRESETS:
+    if not isinstance(preset_name, str) or preset_name not in PRESETS:
         raise ConfigError(f"preset = {preset_name!r}: must be one of "
                           + ", ".join(f'"{p}"' for p in PRESETS))
     for key in data:
@@ -227,6 +227,11 @@ def _check_consistency(config: Config) -> None:
                 f"whole multiple (>= 1) of sim.dt = {sim.dt:g} s")
     if config.scenario.duration < sim.dt:
         raise ConfigError(f"scenario.duration = {config.scenario.duration:g}: must be >= sim.dt")
+    samples = config.scenario.duration / config.sample_period
+    if abs(samples - round(samples)) > 1e-9 * max(1.0, samples):
+        raise ConfigError(
+            f"scenario.duration = {config.scenario.duration:g}: must be a whole number of "
+            f"sample periods ({config.sample_period:g} s), or the run would end early")
     if config.scenario.trajectory == "expression":
         from .reference import from_expressions
         try:

@@ -53,8 +53,8 @@ CONTROLLER_PARAMETERS = [
     "epsilon",              # boundary layer (29) [m/s, rad/s]
     "switching_gain_1",     # SMC K1 (28) [m/s^2]
     "switching_gain_2",     # SMC K2 (28) [rad/s^2]
-    "rho_1",                # adaptation gain (30) [1/m]
-    "rho_2",                # adaptation gain (30) [1/rad]
+    "rho_1",                # adaptation gain (30) [1/s^2]
+    "rho_2",                # adaptation gain (30) [1/s^2]
     "gamma_max_1",          # bound on gamma_1 [m/s^2]; 0 = unbounded (paper)
     "gamma_max_2",          # bound on gamma_2 [rad/s^2]; 0 = unbounded (paper)
     "integral_limit_1",     # bound on |integral_v| [m]; 0 = unbounded (paper)

@@ -85,7 +85,7 @@ class Sliding:
 class Adaptive:
     """Adaptive switching gain, eq. (30), (42)."""
 
-    rho: tuple[float, float] = (50.0, 50.0)     #: [1/m, 1/rad]
+    rho: tuple[float, float] = (50.0, 50.0)     #: [1/s^2] (Gamma_hat' = rho s sat(s))
     gamma0: tuple[float, float] = (0.0, 0.0)    #: Gamma_hat(0)
     gamma_max: tuple[float, float] = (0.0, 0.0)  #: bound; 0 = unbounded
 

@@ -118,14 +118,19 @@ def rollout(advance: ca.Function) -> Rollout | None:
     for marker, value in sizes.items():
         loop = loop.replace(marker, str(value))
     source += loop
-    flags = ["-O2", "-shared", "-fPIC"]
+    # No fused multiply-add: the compiled loop must give the interpreter's bits
+    # on every architecture (gcc contracts a*b+c by default on aarch64).
+    flags = ["-O2", "-ffp-contract=off", "-shared", "-fPIC"]
     key = hashlib.sha256((source + " ".join(flags)).encode()).hexdigest()[:20]
     directory = cache_directory()
     library = directory / f"rollout_{key}.so"
     if not library.exists():
-        directory.mkdir(parents=True, exist_ok=True)
-        handle, temporary = tempfile.mkstemp(dir=directory, suffix=".so.tmp")
-        os.close(handle)
+        try:
+            directory.mkdir(parents=True, exist_ok=True)
+            handle, temporary = tempfile.mkstemp(dir=directory, suffix=".so.tmp")
+            os.close(handle)
+        except OSError:
+            return None  # an unwritable cache only costs speed
         source_path = Path(temporary).with_suffix(".c")
         try:
             source_path.write_text(source)

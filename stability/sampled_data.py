@@ -299,12 +299,15 @@ def check_sampled_data(config: Config, settled=None) -> dict:
                                  and checks["1.1"]["verdict"] != "converges")
     epsilon = config.sliding.epsilon
     continuous = config.sim.control_rate <= 0
+    # A limit of 0 (unstable at any period) or a zero gain must report, not divide by zero.
+    min_rate = 1 / limit if limit > 0 else math.inf
+    closed_form = 2 * epsilon / max(gain) if max(gain) > 0 else math.inf
     verdict = "PASS" if radius < 1.0 and predicted else "FAIL"
     evidence = (f"spectral radius {radius:.6f} at T_s = {period:g} s "
                 f"({'plant step; continuous controller' if continuous else 'configured control_rate'}); "
-                f"limit T_s < {limit:.5g} s (control_rate > {1 / limit:.5g} Hz) with Gamma = "
+                f"limit T_s < {limit:.5g} s (control_rate > {min_rate:.5g} Hz) with Gamma = "
                 f"{[round(g, 4) for g in gain]} from {source}; one-channel closed form "
-                f"2 eps / Gamma = {2 * epsilon / max(gain):.5g} s")
+                f"2 eps / Gamma = {closed_form:.5g} s")
     if checks:
         evidence += "; nonlinear sampled runs: " + ", ".join(
             f"{float(k):g} x limit {v['verdict']} (max|s|/eps = {v['tail_max_abs_s_over_eps']:.3g})"
@@ -319,8 +322,8 @@ def check_sampled_data(config: Config, settled=None) -> dict:
             "region": {"linearised_about": "line of spec 6 at zero error, inside the boundary layer",
                        "gamma_source": source, "gamma": list(gain)},
             "n_samples": 0, "tolerance": 1.0,
-            "max_sample_period": limit, "min_control_rate": 1 / limit if limit > 0 else math.inf,
-            "closed_form_one_channel": 2 * epsilon / max(gain),
+            "max_sample_period": limit, "min_control_rate": min_rate,
+            "closed_form_one_channel": closed_form,
             "continuous_eigenvalues_max_real": float(np.max(lin.continuous_eigenvalues().real)),
             "confirmation": checks, "evidence": evidence}
     if verdict == "FAIL" and radius >= 1.0 and limit > 0:

@@ -13,6 +13,22 @@ import pytest
 REPOSITORY = Path(__file__).resolve().parent.parent
 
 
+@pytest.fixture(scope="session", autouse=True)
+def _compile_cache(tmp_path_factory):
+    """The compiled rollouts of this session in a fresh directory: no test
+    reads a library an earlier session (or another checkout) left behind."""
+    import os
+
+    folder = tmp_path_factory.mktemp("wmr-asmc-cache")
+    previous = os.environ.get("WMR_ASMC_CACHE")
+    os.environ["WMR_ASMC_CACHE"] = str(folder)
+    yield folder
+    if previous is None:
+        os.environ.pop("WMR_ASMC_CACHE", None)
+    else:
+        os.environ["WMR_ASMC_CACHE"] = previous
+
+
 @functools.lru_cache(maxsize=None)
 def _simulate(config):
     from sim.simulate import simulate

@@ -250,3 +250,19 @@ def test_config_validation_preset_fills_unset_keys():
     assert loaded.robot.wheel_separation == pytest.approx(0.30)
     assert loaded.robot.wheel_radius == pytest.approx(0.03)
     assert loaded.motor.voltage_limit == pytest.approx(12.0)
+
+
+@pytest.mark.parametrize("text", ['preset = ["paper"]\n', "preset = 3\n"])
+def test_config_validation_non_text_preset_names_the_key(text):
+    with pytest.raises(ConfigError) as raised:
+        config.from_toml(text)
+    assert "preset" in str(raised.value) and '"paper"' in str(raised.value)
+
+
+def test_config_validation_duration_not_whole_periods_is_refused():
+    # 100 Hz: 0.0105 s would silently end at 0.01 s
+    with pytest.raises(ConfigError) as raised:
+        config.from_toml("[scenario]\nduration = 0.0105\n[sim]\ncontrol_rate = 100.0\n")
+    message = str(raised.value)
+    assert "scenario.duration" in message and "0.01 s" in message
+    assert config.from_toml("[scenario]\nduration = 0.02\n[sim]\ncontrol_rate = 100.0\n")

@@ -1,4 +1,6 @@
-"""libFuzzer (clang, ASan + UBSan) on the typed controller API, for a bounded time.
+"""libFuzzer (clang, ASan + UBSan) on the typed controller API, for a fixed
+number of executions from a fixed seed, so a run is the same on a loaded
+machine as on an idle one (no time-bounded assertion).
 
 The long run is bench/fuzz_long.sh.  A planted false property proves the
 fuzzer reaches the control law (not only the input guard) within the budget.
@@ -13,8 +15,10 @@ from pathlib import Path
 import pytest
 
 REPOSITORY = Path(__file__).resolve().parent.parent
-#: Seconds of fuzzing per precision in the test suite.
-BUDGET = 5
+#: Executions per precision in the test suite (about 2 s each here).
+BUDGET = 200_000
+#: Executions allowed to find the planted property (seed 1 finds it in < 1,000).
+PLANTED_BUDGET = 1_000_000
 
 
 def build(out: Path, *flags: str) -> dict[str, Path]:
@@ -23,12 +27,12 @@ def build(out: Path, *flags: str) -> dict[str, Path]:
     return {p: out / f"fuzz_controller_{p}" for p in ("double", "float")}
 
 
-def fuzz(binary: Path, work: Path, seconds: int) -> subprocess.CompletedProcess:
+def fuzz(binary: Path, work: Path, executions: int) -> subprocess.CompletedProcess:
     corpus = work / "corpus"
     corpus.mkdir(parents=True, exist_ok=True)
-    return subprocess.run([str(binary), f"-max_total_time={seconds}", "-seed=1",
+    return subprocess.run([str(binary), f"-runs={executions}", "-seed=1",
                            f"-artifact_prefix={work}/", str(corpus)],
-                          capture_output=True, text=True, timeout=seconds + 60)
+                          capture_output=True, text=True, timeout=600)
 
 
 @pytest.fixture(scope="module")
@@ -42,12 +46,12 @@ def test_fuzz_controller_api_contract_holds(binaries, precision, tmp_path):
     assert done.returncode == 0, done.stderr[-3000:]
     assert not list(tmp_path.glob("crash-*"))
     runs = int(re.search(r"Done (\d+) runs", done.stderr).group(1))
-    assert runs > 10000, done.stderr[-2000:]
+    assert runs >= BUDGET, done.stderr[-2000:]
 
 
 def test_fuzz_controller_finds_a_planted_false_property(binaries, tmp_path):
     planted = build(tmp_path / "planted", "-DWMR_FUZZ_PLANTED_FALSE_PROPERTY")
-    done = fuzz(planted["double"], tmp_path, 20)
+    done = fuzz(planted["double"], tmp_path, PLANTED_BUDGET)
     assert done.returncode != 0
     crashes = list(tmp_path.glob("crash-*"))
     assert len(crashes) == 1

@@ -172,3 +172,13 @@ def test_control_task_host_build_agrees_with_target_and_is_valgrind_clean(tmp_pa
     for name in ("x_e", "y_e", "theta_e", "mse", "chatter"):
         assert float(kv(host.stdout, f"metric_{name}")) == pytest.approx(
             float(kv(target, f"metric_{name}")), rel=1e-4), name
+
+
+def test_pil_firmware_links_no_double_arithmetic():
+    """Every firmware that runs the generated float controller passes the nm
+    check (the check itself is proven able to fail in test_mcu_toolchain)."""
+    done = subprocess.run(["make", "-C", str(MCU), "-s", "check-double-pil"],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+    for name in ("pil_replay", "step_bench", "pil_closed_loop"):
+        assert f"check_no_double: OK: build/{name}.elf" in done.stdout, done.stdout

@@ -78,3 +78,16 @@ def test_stability_sampled_data_check_fails_for_too_slow_configured_rate(smc):
     assert result["holds_under"]["max_sample_period"] == pytest.approx(limit, rel=1e-6)
     assert result["confirmation"]["0.9"]["verdict"] == "converges"
     assert result["confirmation"]["1.1"]["verdict"] != "converges"
+
+
+def test_sampled_data_unstable_at_every_period_reports_fail_not_a_crash():
+    """A gain so large that no tried period is stable: the limit is 0, and the
+    claim reports FAIL with an infinite minimum rate instead of dividing by 0."""
+    from model import config as configuration
+    from stability.sampled_data import check_sampled_data
+
+    cfg = configuration.scenario("line", "asmc").with_values(
+        adaptive={"gamma_max": (1e6, 1e6)})
+    result = check_sampled_data(cfg)
+    assert result["verdict"] == "FAIL"
+    assert result["max_sample_period"] == 0.0 and result["min_control_rate"] == float("inf")

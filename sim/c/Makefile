@@ -3,11 +3,12 @@
 #   make SANITIZE=1      build-sanitize/wmr_sim (ASan + UBSan)
 GENERATED := ../../generated
 CC ?= cc
-OPTIMIZE ?= -O2
+# No fused multiply-add, so the C and Python simulations agree to the bit everywhere.
+OPTIMIZE ?= -O2 -ffp-contract=off
 WARNINGS := -std=c99 -Wall -Wextra -Werror -pedantic
 ifeq ($(SANITIZE),1)
 BUILD := build-sanitize
-OPTIMIZE := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+OPTIMIZE := -O1 -g -ffp-contract=off -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
 else
 BUILD := build
 endif
