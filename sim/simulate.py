@@ -32,7 +32,7 @@ from model.parameters import Config
 
 from . import compiled
 
-__all__ = ["Run", "simulate", "sample_step", "CHUNK"]
+__all__ = ["Run", "simulate", "sample_step", "continuous_heading", "CHUNK"]
 
 #: Samples per CasADi evaluation; progress is reported between chunks.
 CHUNK = 10000
@@ -52,6 +52,19 @@ class Run:
     @property
     def table(self) -> dict[str, np.ndarray]:
         return {name: self.data[:, i] for i, name in enumerate(names.CSV_COLUMNS)}
+
+
+def continuous_heading(raw: np.ndarray) -> np.ndarray:
+    """theta_r continuous, as spec section 3 wants it in the CSV [rad].
+
+    The reference gives atan2(y_r', x_r') in (-pi, pi] (the control law only
+    needs its sine and cosine); a jump of more than pi between samples is a
+    branch change, undone by a whole turn.  sim/c/main.c does the same sums in
+    the same order, so both simulators write the same bits.
+    """
+    steps = np.diff(raw)
+    turns = np.where(steps > np.pi, -2 * np.pi, np.where(steps < -np.pi, 2 * np.pi, 0.0))
+    return raw + np.concatenate([[0.0], np.cumsum(turns)])
 
 
 def _row(t, plant_state, controller_state, reference_sample, law) -> ca.SX:
@@ -165,5 +178,7 @@ def simulate(config: Config, progress: bool = False) -> Run:
             print(f"\r  simulated {done * period:8.2f} / {config.scenario.duration:g} s",
                   end="" if done < samples else "\n", file=sys.stderr, flush=True)
     data = np.vstack(rows)
+    heading = names.CSV_COLUMNS.index("theta_r")
+    data[:, heading] = continuous_heading(data[:, heading])
     return Run(config=config, data=data, final_plant_state=final[:5],
                final_controller_state=final[5:])

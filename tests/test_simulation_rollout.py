@@ -57,3 +57,18 @@ def test_simulation_rollout_compiled_equals_interpreted(monkeypatch, tmp_path, r
     assert np.array_equal(compiled.data, interpreted.data)
     assert np.array_equal(compiled.final_plant_state, interpreted.final_plant_state)
     assert np.array_equal(compiled.final_controller_state, interpreted.final_controller_state)
+
+
+def test_simulation_rollout_theta_r_column_is_continuous(simulated):
+    """Spec section 3: theta_r continuous.  The eight's heading passes through
+    +-pi, where atan2 would jump by a whole turn; the column must not, and it
+    must still be the reference's heading modulo 2 pi."""
+    from model import reference
+
+    run = simulated(config.scenario("eight", "asmc"))
+    heading = run.table["theta_r"]
+    assert np.abs(np.diff(heading)).max() < 0.01          # rad per 1 ms sample
+    assert heading.min() < -np.pi                          # it did go past the branch cut
+    raw = np.array([float(reference.eight()(t)[2]) for t in run.table["t"][::600]])
+    assert np.allclose(np.sin(heading[::600]), np.sin(raw), atol=1e-12)
+    assert np.allclose(np.cos(heading[::600]), np.cos(raw), atol=1e-12)

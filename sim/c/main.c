@@ -200,6 +200,23 @@ static void make_row(double *row, double t, const double *plant, const double *r
     row[WMR_CSV_VOLT_L] = voltage[1];
 }
 
+/* theta_r as the spec's CSV wants it, continuous: the reference gives
+ * atan2(y_r', x_r') in (-pi, pi]; a jump of more than pi between samples is
+ * a branch change, undone by a whole turn (sim/simulate.py continuous_heading). */
+typedef struct { double previous, offset; } heading_track;
+#define HEADING_PI 3.141592653589793 /* the double nearest pi, as numpy's np.pi */
+
+static double continue_heading(heading_track *track, double raw, int first)
+{
+    if (!first) {
+        double step = raw - track->previous;
+        if (step > HEADING_PI) track->offset += -2.0 * HEADING_PI;
+        else if (step < -HEADING_PI) track->offset += 2.0 * HEADING_PI;
+    }
+    track->previous = raw;
+    return raw + track->offset;
+}
+
 static void reference_at(casadi_entry reference, double t, double *sample)
 {
     const double *arg[1];
@@ -283,6 +300,7 @@ int main(int argc, char **argv)
     memcpy(plant, input.initial_state, sizeof plant);
     memcpy(state, input.initial_state + WMR_NX_PLANT, sizeof state);
 
+    heading_track heading = {0.0, 0.0};
     for (k = 0; k < input.samples; ++k) {
         /* Same product as Python: k * (steps_per_sample * dt). */
         double t = (double)k * ((double)input.steps_per_sample * input.dt);
@@ -305,6 +323,7 @@ int main(int argc, char **argv)
         (sampled ? step : law)(arg, res, iw, w, 0);
         make_row(row, t, plant, sample, state, tracking_error, velocity_error, surface, torque,
                  voltage);
+        row[WMR_CSV_THETA_R] = continue_heading(&heading, row[WMR_CSV_THETA_R], k == 0);
         add_row(&totals, row);
         if (csv) write_csv_row(csv, row);
         if (binary) fwrite(row, sizeof row[0], WMR_NCSV, binary);
