@@ -12,6 +12,7 @@ import concurrent.futures
 import os
 import sys
 import time
+import uuid
 from typing import Callable, Iterable
 
 from model.parameters import CONTROLLERS, Config
@@ -80,10 +81,13 @@ def _local(config, batches, workers, progress, simulator) -> Iterable[tuple[int,
 def _dask(config, batches, address, progress, simulator) -> Iterable[tuple[int, list[dict]]]:
     from dask.distributed import Client, as_completed
 
+    # Keys unique to this campaign: two campaigns on one shared scheduler with
+    # the same seeds must never be handed each other's results.
+    campaign = uuid.uuid4().hex
     with Client(address) as client:
         futures = [client.submit(run_batch, config, batch, simulator, pure=False,
-                                 key=f"wmr-batch-{i}-"
-                                 f"{batch[0].seed}") for i, batch in enumerate(batches)]
+                                 key=f"wmr-batch-{campaign}-{i}")
+                   for i, batch in enumerate(batches)]
         order = {future.key: index for index, future in enumerate(futures)}
         for future in as_completed(futures):
             index = order[future.key]
