@@ -1,24 +1,36 @@
 #!/usr/bin/env bash
 # Install what wmr-asmc needs on a fresh Debian machine, only what is missing:
-# the ARM toolchain, QEMU, clang with its sanitizer and libFuzzer runtimes, and
-# valgrind from Debian, then a Python venv
-# with the project and its test/plot/cluster extras.  Safe to run repeatedly.
+# from Debian, the C compiler, the ARM toolchain, QEMU, clang with its
+# sanitizer and libFuzzer runtimes, valgrind, and Python with venv; then a
+# Python venv .venv with the project and its test/plot/cluster extras.
+# Safe to run repeatedly.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=()
-for package in gcc make gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang libclang-rt-14-dev valgrind; do
-  dpkg -s "$package" >/dev/null 2>&1 || packages+=("$package")
-done
-if [ ${#packages[@]} -gt 0 ]; then
-  echo "setup: installing ${packages[*]} from Debian" >&2
-  sudo_cmd=""
-  [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
-  $sudo_cmd apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${packages[@]}"
-fi
+as_root=()
+[ "$(id -u)" -eq 0 ] || as_root=(sudo)
 
+install() {
+  [ $# -gt 0 ] || return 0
+  echo "setup: installing $* from Debian" >&2
+  "${as_root[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${as_root[@]}" apt-get install -y -qq --no-install-recommends "$@"
+}
+
+missing=()
+for package in gcc make gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang valgrind; do
+  dpkg -s "$package" >/dev/null 2>&1 || missing+=("$package")
+done
 python=${PYTHON:-python3}
+command -v "$python" >/dev/null 2>&1 || missing+=(python3)
+install "${missing[@]}"
+
+# Python's venv needs ensurepip, which Debian ships separately.
+"$python" -c "import ensurepip, venv" 2>/dev/null || install python3-venv
+# clang's ASan/UBSan/libFuzzer runtime is packaged per clang major version.
+clang_major=$(clang --version | sed -n 's/.*clang version \([0-9]*\).*/\1/p' | head -1)
+dpkg -s "libclang-rt-${clang_major}-dev" >/dev/null 2>&1 || install "libclang-rt-${clang_major}-dev"
+
 if [ ! -x .venv/bin/python ]; then
   "$python" -m venv .venv
 fi
