@@ -50,11 +50,13 @@ def run(argv: list[str] | None = None) -> int:
     parser.add_argument("--runs", type=int, default=1000)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--out", type=Path, default=Path("out") / "sweep_default")
+    parser.add_argument("--readme", action="store_true",
+                        help="also write the table into README.md (block 'sweep')")
     args = parser.parse_args(argv)
     summaries = {}
     for name, file in CAMPAIGNS.items():
         out = args.out / name
-        config = Path("bench") / file
+        config = REPOSITORY / "bench" / file
         code = main(["sweep", "--config", str(config), "--runs", str(args.runs), "--seed",
                      str(args.seed), "--out", str(out), "--plot", "--quiet"])
         if code != 0:
@@ -80,6 +82,10 @@ def run(argv: list[str] | None = None) -> int:
     print()
     print(text)
     print(f"written to {args.out / 'table.md'}")
+    if args.readme:
+        from sim.readme import write_block
+        write_block("sweep", text)
+        print("README.md block 'sweep' updated")
     return 0
 
 

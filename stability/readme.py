@@ -13,6 +13,7 @@ from pathlib import Path
 
 from model import config as configuration
 from sim.output import atomic_write_text
+from sim.readme import replace_block
 
 from . import report
 
@@ -23,11 +24,8 @@ README = Path(__file__).resolve().parent.parent / "README.md"
 
 
 def replace_findings(text: str, table: str) -> str:
-    """``text`` with the block between the markers replaced by ``table``."""
-    start, end = text.find(START), text.find(END)
-    if start < 0 or end < start:
-        raise ValueError(f"README has no {START} ... {END} block")
-    return text[:start + len(START)] + "\n" + table + "\n" + text[end:]
+    """``text`` with the findings block replaced by ``table``."""
+    return replace_block(text, "findings", table)
 
 
 def main(argv: list[str] | None = None) -> int:
