@@ -10,6 +10,7 @@ thin simulator's table of the same run.
 from __future__ import annotations
 
 import fcntl
+import os
 import subprocess
 from pathlib import Path
 
@@ -49,7 +50,7 @@ def build() -> Path:
         if not executable.exists() or executable.stat().st_mtime < newest:
             temporary = BUILD / "campaign_sim.tmp"
             done = subprocess.run(
-                ["cc", "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2",
+                [os.environ.get("CC", "cc"), "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2",
                  f"-I{GENERATED}", f"-I{GENERATED / 'double'}", f"-I{NOISE_HEADER.parent}",
                  *map(str, sources), "-lm",
                  "-o", str(temporary)], capture_output=True, text=True)

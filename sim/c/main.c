@@ -326,7 +326,8 @@ int main(int argc, char **argv)
         row[WMR_CSV_THETA_R] = continue_heading(&heading, row[WMR_CSV_THETA_R], k == 0);
         add_row(&totals, row);
         if (csv) write_csv_row(csv, row);
-        if (binary) fwrite(row, sizeof row[0], WMR_NCSV, binary);
+        if (binary && fwrite(row, sizeof row[0], WMR_NCSV, binary) != WMR_NCSV)
+            return fail("error writing ", binary_path);
         if (k == input.samples - 1) break;  /* the state after the last row is not reported */
         if (sampled) {
             for (j = 0; j < input.steps_per_sample; ++j) {
@@ -358,7 +359,7 @@ int main(int argc, char **argv)
         if (!final) return fail("cannot write ", final_path);
         for (i = 0; i < WMR_NX_PLANT; ++i) fprintf(final, "%.17g\n", plant[i]);
         for (i = 0; i < WMR_NZ; ++i) fprintf(final, "%.17g\n", state[i]);
-        fclose(final);
+        if (fclose(final) != 0) return fail("error writing ", final_path);
     }
     if (metrics_only || (!csv_path && !binary_path)) print_metrics(&totals);
     return 0;
