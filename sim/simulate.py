@@ -38,6 +38,8 @@ __all__ = ["Run", "simulate", "sample_step", "continuous_heading", "CHUNK"]
 CHUNK = 10000
 #: Up to this many plant steps per sample are unrolled into the step itself.
 _UNROLLED = 20
+#: Common subexpressions merged; it reorders no arithmetic, so values keep their bits.
+_MERGED = {"cse": True}
 
 
 @dataclass
@@ -103,8 +105,9 @@ def _sample_step(kind, trajectory_name, x_text, y_text, sampled, per_sample) -> 
         following = ca.vertcat(*functions.closed_loop_rk4(kind)(
             plant_state, state, sample, trajectory(t + dt / 2), trajectory(t + dt),
             t, dt, gains, world))
+        # The row's law evaluation is the RK4 step's first stage again: merge them.
         return ca.Function("wmr_sample_step", [joint, t, dt, gains, world],
-                           [following, _row(t, plant_state, state, sample, law)])
+                           [following, _row(t, plant_state, state, sample, law)], _MERGED)
     step = dict(zip(functions.STEP_OUTPUTS,
                     functions.controller_step(kind)(plant_state[0:3], plant_state[3:5],
                                                     sample, state, gains)))
@@ -133,7 +136,7 @@ def _sample_step(kind, trajectory_name, x_text, y_text, sampled, per_sample) -> 
         return ca.Function("wmr_sample_step", inputs, [following, row])
     return ca.Function("wmr_sample_step", [joint, t, dt, gains, world],
                        [ca.vertcat(held, step["state_next"]),
-                        _row(t, plant_state, state, sample, step)])
+                        _row(t, plant_state, state, sample, step)], _MERGED)
 
 
 @functools.lru_cache(maxsize=32)
