@@ -19,21 +19,12 @@ import numpy as np
 from model import config as configuration
 from model.parameters import CONTROLLERS, ConfigError
 from sim import output
+from wmr_asmc.arguments import positive_int
 
 from . import backend, runner, summary
 from .sampling import Ranges, draw
 
 __all__ = ["add_arguments", "run"]
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r}: must be a whole number >= 1") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{text!r}: must be a whole number >= 1")
-    return value
 
 
 def _seed(text: str) -> int:
@@ -50,11 +41,11 @@ def _seed(text: str) -> int:
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", type=Path, required=True,
                         help="TOML scenario file (spec section 8): the nominal world")
-    parser.add_argument("--runs", type=_positive_int, default=1000,
+    parser.add_argument("--runs", type=positive_int, default=1000,
                         help="sampled parameter sets, each run with SMC and ASMC (default 1000)")
     parser.add_argument("--seed", type=_seed, default=0, help="campaign seed (default 0)")
     parser.add_argument("--out", type=Path, required=True, help="output directory")
-    parser.add_argument("--workers", type=_positive_int, default=None,
+    parser.add_argument("--workers", type=positive_int, default=None,
                         help="local worker processes (default: all cores)")
     parser.add_argument("--scheduler", metavar="ADDRESS", default=None,
                         help="run on an existing Dask cluster, e.g. tcp://127.0.0.1:8786")

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .metrics import wrap_angle
 from .output import atomic_write_bytes
 
 __all__ = ["write_figures"]
@@ -58,7 +59,7 @@ def write_figures(runs: dict, out: Path, stem: str) -> list[Path]:
         for axis, (column, title) in zip(axes[1:], _PANELS):
             values = table[column]
             if column == "theta_e":
-                values = np.angle(np.exp(1j * values))
+                values = wrap_angle(values)
             axis.plot(table["t"], values, color=colour, label=label.upper(), linewidth=0.8)
             axis.set_title(title)
             axis.set_xlabel("t [s]")

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["tracking_metrics", "METRIC_NAMES"]
+__all__ = ["tracking_metrics", "wrap_angle", "METRIC_NAMES"]
 
 METRIC_NAMES = ["x_e", "y_e", "theta_e", "mse", "chatter",
                 "torque_variation", "voltage_variation", "final_error"]
 
 
-def _wrap(angle: np.ndarray) -> np.ndarray:
+def wrap_angle(angle: np.ndarray) -> np.ndarray:
     """Wrap to (-pi, pi]."""
     wrapped = np.mod(angle + np.pi, 2 * np.pi) - np.pi
     return np.where(wrapped == -np.pi, np.pi, wrapped)
@@ -27,7 +27,7 @@ def tracking_metrics(table: dict[str, np.ndarray]) -> dict[str, float]:
     ``final_error``: sqrt(x_e^2 + y_e^2 + theta_e^2) at the last sample.
     """
     x_e, y_e = np.asarray(table["x_e"]), np.asarray(table["y_e"])
-    theta_e = _wrap(np.asarray(table["theta_e"]))
+    theta_e = wrap_angle(np.asarray(table["theta_e"]))
     t = np.asarray(table["t"])
     duration = float(t[-1] - t[0]) if len(t) > 1 else 1.0
 

@@ -19,6 +19,7 @@ import casadi as ca
 import numpy as np
 
 from model.parameters import Config
+from sim.metrics import wrap_angle
 from sim.simulate import simulate
 
 from . import lyapunov, reevaluate
@@ -317,7 +318,7 @@ def _tail(run) -> dict:
     tail = slice(3 * count // 4, None)
     half = count // 2
     error = np.sqrt(table["x_e"]**2 + table["y_e"]**2
-                    + np.arctan2(np.sin(table["theta_e"]), np.cos(table["theta_e"]))**2)
+                    + wrap_angle(table["theta_e"])**2)
     return {"tail_max_tracking_error": float(np.max(error[tail])),
             "tail_max_abs_s": float(max(np.max(np.abs(table["s1"][tail])),
                                         np.max(np.abs(table["s2"][tail])))),

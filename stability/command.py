@@ -11,24 +11,18 @@ import sys
 from pathlib import Path
 
 from model import config as configuration
+from wmr_asmc.arguments import positive_int
 
 from . import claims, report
 
 __all__ = ["add_arguments", "run"]
 
 
-def _positive_int(text: str) -> int:
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{text}: must be an integer >= 1")
-    return value
-
-
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", type=Path,
                         help="TOML scenario file (spec section 8); default: the paper preset")
     parser.add_argument("--json", action="store_true", help="print the results as JSON")
-    parser.add_argument("--samples", type=_positive_int, default=claims.Settings.samples,
+    parser.add_argument("--samples", type=positive_int, default=claims.Settings.samples,
                         help="seeded samples per objective (default %(default)s)")
     parser.add_argument("--seed", type=int, default=claims.Settings.seed,
                         help="sampling seed (default %(default)s)")

@@ -29,6 +29,8 @@ import numpy as np
 from model import controller, names, plant, reference
 from model.parameters import Config
 
+from .lyapunov import claim_parameters
+
 __all__ = ["Linearisation", "linearise", "spectral_radius", "max_sample_period",
            "channel_limit", "held_gain", "critical_gain", "confirm", "behaviour",
            "control_rate_warning", "check_sampled_data"]
@@ -57,12 +59,6 @@ class Linearisation:
         return np.linalg.eigvals(np.vstack([top, bottom]))
 
 
-def _parameters(config: Config) -> list[float]:
-    values = dict(zip(names.CONTROLLER_PARAMETERS, config.controller_vector()))
-    values["voltage_limit"] = 0.0      # linear region: the nominal voltage is not clipped
-    return [values[n] for n in names.CONTROLLER_PARAMETERS]
-
-
 @lru_cache(maxsize=32)
 def _jacobians(config: Config) -> ca.Function:
     """(x, z, u, gamma) -> the Jacobians of :class:`Linearisation` and the law's voltage."""
@@ -72,7 +68,7 @@ def _jacobians(config: Config) -> ca.Function:
     integral, gamma = ca.SX.sym("z", 2), ca.SX.sym("gamma", 2)
     voltage = ca.SX.sym("u", 2)
     law = controller.control_law(kind, plant_state[0:3], plant_state[3:5], ca.DM(sample),
-                                 ca.vertcat(integral, gamma), ca.DM(_parameters(config)))
+                                 ca.vertcat(integral, gamma), ca.DM(claim_parameters(config)))
     world = config.with_values(scenario={"disturbance": False, "payload": False}).plant_vector()
     rate, _ = plant.plant_rate(plant_state, voltage, 0.0, ca.DM(world))
     return ca.Function("jacobians", [plant_state, integral, voltage, gamma], [

@@ -120,7 +120,7 @@ static int read_input(const char *path, simulation_input *input)
     return ok;
 }
 
-/* numpy: mod(a + pi, 2 pi) - pi, with -pi mapped to pi (sim/metrics.py _wrap). */
+/* numpy: mod(a + pi, 2 pi) - pi, with -pi mapped to pi (sim/metrics.py wrap_angle). */
 static double wrap(double angle)
 {
     const double pi = 3.141592653589793, two_pi = 6.283185307179586;
