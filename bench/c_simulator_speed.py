@@ -22,11 +22,10 @@ from pathlib import Path
 import numpy as np
 
 REPOSITORY = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPOSITORY))
 
-from model import config as configuration  # noqa: E402
-from sim import c_simulator  # noqa: E402
-from sim import simulate as simulation  # noqa: E402
+from wmr_asmc.model import config as configuration  # noqa: E402
+from wmr_asmc.sim import c_simulator  # noqa: E402
+from wmr_asmc.sim import simulate as simulation  # noqa: E402
 
 TARGET = 3.0
 

@@ -22,9 +22,8 @@ TARGET = 30.0
 
 
 def main() -> int:
-    sys.path.insert(0, str(ROOT))
-    from model import config as configuration
-    from stability import report
+    from wmr_asmc.model import config as configuration
+    from wmr_asmc.stability import report
 
     start = time.perf_counter()
     completed = subprocess.run([sys.executable, "-m", "wmr_asmc", "check", "--json"],

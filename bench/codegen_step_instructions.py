@@ -18,9 +18,8 @@ import tempfile
 from pathlib import Path
 
 REPOSITORY = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPOSITORY))
 
-from codegen import compile as build  # noqa: E402
+from wmr_asmc.codegen import compile as build  # noqa: E402
 
 HANDWRITTEN = REPOSITORY / "bench" / "handwritten"
 TARGET = 1.05

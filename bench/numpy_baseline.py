@@ -247,7 +247,7 @@ def rollout(config, duration: float | None = None) -> np.ndarray:
 
 
 def main() -> int:
-    from model import config as configuration
+    from wmr_asmc.model import config as configuration
 
     config = configuration.scenario("eight", "asmc")
     start = time.perf_counter()

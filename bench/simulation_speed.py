@@ -31,16 +31,16 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import numpy_baseline  # noqa: E402  (sibling script, not a package)
 
-from model import config as configuration  # noqa: E402
-from sim import simulate as simulation  # noqa: E402
+from wmr_asmc.model import config as configuration  # noqa: E402
+from wmr_asmc.sim import simulate as simulation  # noqa: E402
 
 TARGET = 50.0
 
 
 _TIMED = """
 import time, sys
-from model import config
-from sim.simulate import simulate
+from wmr_asmc.model import config
+from wmr_asmc.sim.simulate import simulate
 cfg = config.scenario("eight", sys.argv[1])
 start = time.perf_counter()
 simulate(cfg)

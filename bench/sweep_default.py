@@ -17,7 +17,6 @@ import sys
 from pathlib import Path
 
 REPOSITORY = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPOSITORY))
 
 from wmr_asmc.cli import main  # noqa: E402
 
@@ -77,13 +76,13 @@ def run(argv: list[str] | None = None) -> int:
                      f"{summary['worst']['controller'].upper()} seed {summary['worst']['seed']}, "
                      f"replay: `{summary['worst']['replay']}`")
     text = "\n".join(lines) + "\n"
-    from sim.output import atomic_write_text
+    from wmr_asmc.util.files import atomic_write_text
     atomic_write_text(args.out / "table.md", text)
     print()
     print(text)
     print(f"written to {args.out / 'table.md'}")
     if args.readme:
-        from sim.readme import write_block
+        from wmr_asmc.util.readme_blocks import write_block
         write_block("sweep", text)
         print("README.md block 'sweep' updated")
     return 0
@@ -91,7 +90,7 @@ def run(argv: list[str] | None = None) -> int:
 
 def rate_table(out: Path, summaries: dict) -> str:
     """Converged / runs per preset, controller and control rate, from runs.csv."""
-    from campaign.summary import read_runs
+    from wmr_asmc.campaign.summary import read_runs
 
     rates = [100.0, 200.0, 250.0, 500.0, 1000.0]
     lines = ["| preset | controller | " + " | ".join(f"{r:g} Hz" for r in rates) + " |",

@@ -17,10 +17,9 @@ import time
 from pathlib import Path
 
 REPOSITORY = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPOSITORY))
 
-from campaign import backend, c_runner  # noqa: E402
-from model import config  # noqa: E402
+from wmr_asmc.campaign import backend, c_runner  # noqa: E402
+from wmr_asmc.model import config  # noqa: E402
 
 NOISE = [0.005, 0.005, 0.005, 0.01, 0.01]
 

@@ -21,7 +21,6 @@ import time
 from pathlib import Path
 
 REPOSITORY = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPOSITORY))
 
 from wmr_asmc.cli import main  # noqa: E402
 

@@ -37,10 +37,10 @@ import math
 import casadi as ca
 import numpy as np
 
-from model import functions, names, reference, robot
-from model.parameters import Config
-from model.symbols import unpack
-from sim import metrics
+from wmr_asmc.model import functions, names, reference, robot
+from wmr_asmc.model.parameters import Config
+from wmr_asmc.model.symbols import unpack
+from wmr_asmc.sim import metrics
 
 from .sampling import RunSample, apply
 
@@ -236,7 +236,7 @@ def c_series(config: Config, sample: RunSample, controller: str) -> np.ndarray:
     import tempfile
     from pathlib import Path
 
-    from sim import c_simulator
+    from wmr_asmc.sim import c_simulator
 
     if not _EXECUTABLE:
         _EXECUTABLE.append(c_simulator.build())
@@ -323,7 +323,7 @@ BACKEND = "c"
 def check(config: Config, backend: str | None = None) -> None:
     """Raise ConfigError now if ``backend`` cannot run ``config`` (before any run)."""
     if (backend or BACKEND) != "python":
-        from sim import c_simulator
+        from wmr_asmc.sim import c_simulator
         c_simulator.input_text(config.with_values(sim={"control_rate": 1000.0}))
 
 

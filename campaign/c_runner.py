@@ -10,11 +10,13 @@ thin simulator's table of the same run.
 from __future__ import annotations
 
 import fcntl
+import hashlib
 import os
 import subprocess
 from pathlib import Path
 
-from model.parameters import Config, ConfigError
+from wmr_asmc.model.parameters import Config, ConfigError
+from wmr_asmc.util.cache import cache_directory
 
 __all__ = ["build", "run_scores", "RESULT_NAMES", "SOURCE"]
 
@@ -23,7 +25,7 @@ SOURCE = REPOSITORY / "campaign" / "c" / "campaign_sim.c"
 #: The sensor-noise generator shared with the thin C simulator.
 NOISE_HEADER = REPOSITORY / "sim" / "c" / "sensor_noise.h"
 GENERATED = REPOSITORY / "generated"
-BUILD = REPOSITORY / "build" / "campaign"
+BUILD = cache_directory() / "campaign" / hashlib.sha256(str(REPOSITORY).encode()).hexdigest()[:16]
 FUNCTIONS = ["wmr_asmc_step", "wmr_smc_step", "wmr_plant_ode", "wmr_plant_rk4",
              "wmr_reference_eight", "wmr_reference_line", "wmr_tracking_error"]
 

@@ -16,10 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-from model import config as configuration
-from model.parameters import CONTROLLERS, ConfigError
-from sim import output
-from wmr_asmc.arguments import positive_int
+from wmr_asmc.model import config as configuration
+from wmr_asmc.model.parameters import CONTROLLERS, ConfigError
+from wmr_asmc.util import files as output
+from wmr_asmc.util.arguments import positive_int
 
 from . import backend, runner, summary
 from .sampling import Ranges, draw

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sim.output import atomic_write_bytes
+from wmr_asmc.util.files import atomic_write_bytes
 
 __all__ = ["write_distributions", "write_worst_path"]
 

@@ -15,7 +15,7 @@ import time
 import uuid
 from typing import Callable, Iterable
 
-from model.parameters import CONTROLLERS, Config
+from wmr_asmc.model.parameters import CONTROLLERS, Config
 
 from . import backend
 from .sampling import SAMPLED_COLUMNS, Ranges, RunSample, draw, run_seeds

@@ -20,7 +20,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from model.parameters import Config, ConfigError
+from wmr_asmc.model.parameters import Config, ConfigError
 
 __all__ = ["Ranges", "RunSample", "run_seeds", "draw", "apply", "SAMPLED_COLUMNS",
            "CONTROL_RATES"]

@@ -9,8 +9,8 @@ import shlex
 
 import numpy as np
 
-from model.parameters import CONTROLLERS
-from sim import output
+from wmr_asmc.model.parameters import CONTROLLERS
+from wmr_asmc.util import files as output
 
 from . import backend
 from .runner import COLUMNS

@@ -23,8 +23,8 @@ import math
 import re
 import struct
 
-from model import functions, names
-from model import limits as input_limits
+from wmr_asmc.model import functions, names
+from wmr_asmc.model import limits as input_limits
 
 from . import descriptions
 from .dimensions import enum_name

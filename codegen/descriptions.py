@@ -12,7 +12,7 @@ import inspect
 import io
 import tokenize
 
-from model import names
+from wmr_asmc.model import names
 
 __all__ = ["list_comments", "describe", "CONTROLLER_STATE", "STEP_OUTPUTS"]
 

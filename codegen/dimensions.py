@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import casadi as ca
 
-from model import names
+from wmr_asmc.model import names
 
 from . import descriptions
 

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from model import controller, functions
+from wmr_asmc.model import controller, functions
 
 from . import api, dimensions, emit, vectors
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from model import config, controller, functions, names
+from wmr_asmc.model import config, controller, functions, names
 
 __all__ = ["SEED", "RANDOM_ROWS", "FLOAT_TOLERANCE", "DOUBLE_TOLERANCE", "error_ratio",
            "golden_rows", "vectors_header"]

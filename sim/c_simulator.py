@@ -15,6 +15,7 @@ simulator with ``make`` (incremental, so cached) and reads its table back.
 from __future__ import annotations
 
 import fcntl
+import hashlib
 import json
 import os
 import subprocess
@@ -23,9 +24,10 @@ from pathlib import Path
 
 import numpy as np
 
-from model import names
-from model.parameters import Config, ConfigError
-from sim.simulate import Run
+from wmr_asmc.model import names
+from wmr_asmc.model.parameters import Config, ConfigError
+from wmr_asmc.sim.simulate import Run
+from wmr_asmc.util.cache import cache_directory
 
 __all__ = ["SOURCE", "build", "input_text", "simulate", "metrics", "write_csv", "NOISE_CHANNELS"]
 
@@ -37,16 +39,23 @@ NOISE_CHANNELS = list(names.PLANT_STATE)
 
 def build(sanitize: bool = False) -> Path:
     """Build (or reuse) the simulator; returns the executable's path."""
-    folder = "build-sanitize" if sanitize else "build"
-    (SOURCE / folder).mkdir(exist_ok=True)
+    root = cache_directory() / "c-simulator" / _source_key()
+    folder = root / ("build-sanitize" if sanitize else "build")
+    folder.mkdir(parents=True, exist_ok=True)
     # One make at a time: concurrent test processes share the build folder.
-    with open(SOURCE / folder / ".lock", "w") as lock:
+    with open(folder / ".lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
-        command = ["make", "-s", "-C", str(SOURCE)] + (["SANITIZE=1"] if sanitize else [])
+        command = (["make", "-s", "-C", str(SOURCE), f"BUILD_ROOT={root}"]
+                   + (["SANITIZE=1"] if sanitize else []))
         done = subprocess.run(command, capture_output=True, text=True)
         if done.returncode != 0:
             raise RuntimeError(f"building the C simulator failed:\n{done.stdout}{done.stderr}")
-    return SOURCE / folder / "wmr_sim"
+    return folder / "wmr_sim"
+
+
+def _source_key() -> str:
+    """A folder per source tree, so two checkouts or installs never share objects."""
+    return hashlib.sha256(str(SOURCE).encode()).hexdigest()[:16]
 
 
 def _numbers(values) -> str:

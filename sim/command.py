@@ -6,11 +6,13 @@ import argparse
 import sys
 from pathlib import Path
 
-from model import config as configuration
-from model import names
-from model.parameters import CONTROLLERS, Config
+from wmr_asmc.model import config as configuration
+from wmr_asmc.model import names
+from wmr_asmc.model.parameters import CONTROLLERS, Config
 
-from . import metrics, output
+from wmr_asmc.util import files as output
+
+from . import metrics
 from .simulate import simulate
 
 __all__ = ["add_arguments", "run", "resolve_config"]
@@ -59,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _warn_about_sampling(config: Config) -> None:
     """Warn when the controller rate is too slow for the gains (stability checks)."""
-    from stability.sampled_data import control_rate_warning
+    from wmr_asmc.stability.sampled_data import control_rate_warning
 
     message = control_rate_warning(config)
     if message:

@@ -27,7 +27,9 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-__all__ = ["Rollout", "rollout", "cache_directory"]
+from wmr_asmc.util.cache import cache_directory
+
+__all__ = ["Rollout", "rollout"]
 
 _LOOP = r"""
 /* The loop over samples: row k is evaluated at joint state k.  joint_last
@@ -58,14 +60,6 @@ int wmr_rollout(const casadi_real *joint_start, const casadi_real *times, int co
     return 0;
 }
 """
-
-
-def cache_directory() -> Path:
-    """``$WMR_ASMC_CACHE``, else ``$XDG_CACHE_HOME/wmr-asmc``, else ``~/.cache/wmr-asmc``."""
-    if os.environ.get("WMR_ASMC_CACHE"):
-        return Path(os.environ["WMR_ASMC_CACHE"])
-    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
-    return Path(base) / "wmr-asmc"
 
 
 class Rollout:

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from .metrics import wrap_angle
-from .output import atomic_write_bytes
+from wmr_asmc.util.files import atomic_write_bytes
 
 __all__ = ["write_figures"]
 

@@ -23,10 +23,10 @@ from typing import NamedTuple
 
 import numpy as np
 
-from model import functions, names
-from model.limits import (ACCELERATION_LIMIT, ELEMENT_NAMES, INPUT_LIMITS, INPUT_NAMES,
+from wmr_asmc.model import functions, names
+from wmr_asmc.model.limits import (ACCELERATION_LIMIT, ELEMENT_NAMES, INPUT_LIMITS, INPUT_NAMES,
                           PARAMETER_LIMIT, POSE_LIMIT, STATE_LIMIT, VELOCITY_LIMIT, Status)
-from model.controller import CONTROLLERS
+from wmr_asmc.model.controller import CONTROLLERS
 
 __all__ = ["Status", "StepResult", "SafeStep", "INPUT_LIMITS", "INPUT_NAMES",
            "POSE_LIMIT", "VELOCITY_LIMIT", "ACCELERATION_LIMIT", "STATE_LIMIT",

@@ -27,8 +27,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from model import functions, names, reference
-from model.parameters import Config
+from wmr_asmc.model import functions, names, reference
+from wmr_asmc.model.parameters import Config
 
 from . import compiled
 

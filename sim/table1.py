@@ -11,9 +11,11 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from model import config as configuration
+from wmr_asmc.model import config as configuration
 
-from . import metrics, output
+from wmr_asmc.util import files as output
+
+from . import metrics
 from .simulate import simulate
 
 __all__ = ["add_arguments", "run", "PAPER_TABLE1", "reproduce"]
@@ -73,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
           "as the paper defines it; torque TV = real chattering)")
     print(format_table(measured))
     if args.out is not None:
-        from model import names
+        from wmr_asmc.model import names
 
         from . import figures
         output.write_json(args.out / "table1.json", [

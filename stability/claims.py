@@ -18,9 +18,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from model.parameters import Config
-from sim.metrics import wrap_angle
-from sim.simulate import simulate
+from wmr_asmc.model.parameters import Config
+from wmr_asmc.sim.metrics import wrap_angle
+from wmr_asmc.sim.simulate import simulate
 
 from . import lyapunov, reevaluate
 from .search import Box, Worst, maximise

@@ -10,8 +10,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from model import config as configuration
-from wmr_asmc.arguments import positive_int
+from wmr_asmc.model import config as configuration
+from wmr_asmc.util.arguments import positive_int
 
 from . import claims, report
 

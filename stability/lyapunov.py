@@ -20,9 +20,9 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from model import controller, names, plant, robot, tracking
-from model.parameters import Config
-from model.symbols import unpack
+from wmr_asmc.model import controller, names, plant, robot, tracking
+from wmr_asmc.model.parameters import Config
+from wmr_asmc.model.symbols import unpack
 
 __all__ = ["VARIABLES", "JOINT_STATE", "Model", "build", "joint_state", "candidate_v1",
            "candidate_v2"]

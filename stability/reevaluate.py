@@ -16,9 +16,9 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from model import functions, names
-from model.parameters import Config
-from model.symbols import unpack
+from wmr_asmc.model import functions, names
+from wmr_asmc.model.parameters import Config
+from wmr_asmc.model.symbols import unpack
 
 from . import lyapunov
 

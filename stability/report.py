@@ -7,8 +7,8 @@ import math
 
 import numpy as np
 
-from model.parameters import Config
-from sim.simulate import simulate
+from wmr_asmc.model.parameters import Config
+from wmr_asmc.sim.simulate import simulate
 
 from . import claims, sampled_data
 

@@ -26,8 +26,8 @@ import casadi as ca
 import control
 import numpy as np
 
-from model import controller, names, plant, reference
-from model.parameters import Config
+from wmr_asmc.model import controller, names, plant, reference
+from wmr_asmc.model.parameters import Config
 
 from .lyapunov import claim_parameters
 
@@ -268,7 +268,7 @@ def confirmation_config(config: Config, period: float, gamma, duration: float = 
 
 def confirm(config: Config, limit: float, gamma, factors=(0.9, 1.1), duration: float = 10.0) -> dict:
     """Nonlinear sampled simulations just below and just above ``limit``."""
-    from sim.simulate import simulate     # not needed by the fast warning path
+    from wmr_asmc.sim.simulate import simulate     # not needed by the fast warning path
 
     out = {}
     for factor in factors:

@@ -31,7 +31,7 @@ def _compile_cache(tmp_path_factory):
 
 @functools.lru_cache(maxsize=None)
 def _simulate(config):
-    from sim.simulate import simulate
+    from wmr_asmc.sim.simulate import simulate
 
     return simulate(config)
 

@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from model import config, names
-from model.parameters import ConfigError
-from sim import c_simulator
-from sim.metrics import tracking_metrics
-from sim.simulate import simulate
+from wmr_asmc.model import config, names
+from wmr_asmc.model.parameters import ConfigError
+from wmr_asmc.sim import c_simulator
+from wmr_asmc.sim.metrics import tracking_metrics
+from wmr_asmc.sim.simulate import simulate
 
 POSE = [names.CSV_COLUMNS.index(n) for n in names.POSE]
 #: The issue's bound on the pose [m, m, rad].

@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from campaign import backend, sampling
-from campaign.summary import read_runs
-from model import config as configuration
+from wmr_asmc.campaign import backend, sampling
+from wmr_asmc.campaign.summary import read_runs
+from wmr_asmc.model import config as configuration
 from wmr_asmc.cli import main
 
 SHORT = """preset = "realistic"

@@ -9,7 +9,7 @@ import sys
 import casadi as ca
 import pytest
 
-from codegen import tree
+from wmr_asmc.codegen import tree
 
 PYTHON = sys.executable
 
@@ -70,7 +70,7 @@ def test_codegen_every_file_has_the_banner_and_no_absolute_path(built):
         assert "DO NOT EDIT" in head and "python -m codegen" in head, path
         assert f"CasADi {ca.__version__}" in head, path
         assert checkout not in data, path
-    for name, function in __import__("model.functions", fromlist=["x"]).build_all().items():
+    for name, function in __import__("wmr_asmc.model.functions", fromlist=["x"]).build_all().items():
         for precision in ("double", "float"):
             head = built[f"{precision}/{name}.c"][:600].decode()
             assert f"Model function: {name} " in head
@@ -79,7 +79,7 @@ def test_codegen_every_file_has_the_banner_and_no_absolute_path(built):
 
 
 def test_codegen_dimensions_header_follows_model_names(built):
-    from model import names
+    from wmr_asmc.model import names
 
     header = built["wmr_dimensions.h"].decode()
     assert f"#define WMR_NZ {len(names.CONTROLLER_STATE)}\n" in header

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from codegen import compile as build
-from codegen import emit
+from wmr_asmc.codegen import compile as build
+from wmr_asmc.codegen import emit
 
 DOUBLE_LIBM = {"sin", "cos", "tan", "atan2", "atan", "asin", "acos", "sqrt", "fabs", "fmin",
                "fmax", "pow", "exp", "log", "sincos", "floor", "ceil", "fmod", "hypot"}

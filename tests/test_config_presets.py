@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from model import config
+from wmr_asmc.model import config
 
 
 def test_config_presets_paper_numbers_and_no_safety():

@@ -14,8 +14,8 @@ import re
 
 import pytest
 
-from model import config
-from model.parameters import ConfigError
+from wmr_asmc.model import config
+from wmr_asmc.model.parameters import ConfigError
 
 #: key -> (kind, a good value, lower bound, lower bound excluded?, a wrong-type value)
 #: kind "real", "pair", "triple": the lower bound is checked exactly at its edge.

@@ -12,10 +12,10 @@ import subprocess
 import numpy as np
 import pytest
 
-from codegen import compile as build
-from codegen import vectors
-from model import config, functions, names, reference
-from sim.safe_step import SafeStep, Status
+from wmr_asmc.codegen import compile as build
+from wmr_asmc.codegen import vectors
+from wmr_asmc.model import config, functions, names, reference
+from wmr_asmc.sim.safe_step import SafeStep, Status
 
 MAIN = build.CHECK_PROGRAMS / "check_controller_api.c"
 TOLERANCE = {"double": vectors.DOUBLE_TOLERANCE, "float": vectors.FLOAT_TOLERANCE}

@@ -14,8 +14,8 @@ import subprocess
 
 import pytest
 
-from codegen import compile as build
-from codegen import tree, vectors
+from wmr_asmc.codegen import compile as build
+from wmr_asmc.codegen import tree, vectors
 
 MAIN = build.CHECK_PROGRAMS / "check_vectors.c"
 
@@ -36,7 +36,7 @@ def test_generated_functions_reproduce_golden_vectors(precision, tmp_path):
     done = run(binary)
     assert done.returncode == 0, done.stdout
     ratios = worst_ratios(done.stdout)
-    assert set(ratios) == set(__import__("model.functions", fromlist=["x"]).build_all())
+    assert set(ratios) == set(__import__("wmr_asmc.model.functions", fromlist=["x"]).build_all())
     assert all(r <= 1 for r in ratios.values())
 
 
@@ -68,7 +68,7 @@ def test_generated_vectors_check_fails_on_a_wrong_golden_value(tmp_path):
 
 def test_generated_vectors_cover_the_switches_of_the_law():
     """Edge rows: s on both sides of +-eps, zero velocity, and a saturating demand."""
-    from model import functions, names
+    from wmr_asmc.model import functions, names
 
     step = functions.controller_step("asmc")
     rows = vectors.golden_rows(step)

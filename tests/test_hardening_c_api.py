@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from model import config, names, reference
-from sim.safe_step import INPUT_LIMITS, INPUT_NAMES, SafeStep, Status
+from wmr_asmc.model import config, names, reference
+from wmr_asmc.sim.safe_step import INPUT_LIMITS, INPUT_NAMES, SafeStep, Status
 
 REPOSITORY = Path(__file__).resolve().parent.parent
 GENERATED = REPOSITORY / "generated"

@@ -99,7 +99,7 @@ def test_hardening_config_files_corruption_rejected_outputs_untouched(earlier, v
 
 def test_hardening_config_files_failed_campaign_leaves_outputs(earlier, monkeypatch):
     """A campaign that fails half-way (here: its simulator) writes nothing."""
-    from campaign import backend
+    from wmr_asmc.campaign import backend
 
     out = earlier / "sweep"
     before = snapshot(out)
@@ -122,7 +122,7 @@ def test_hardening_config_files_failed_campaign_leaves_outputs(earlier, monkeypa
 
 def test_hardening_config_files_interrupted_write_keeps_old_file(tmp_path, monkeypatch):
     """The atomic writer under a failure at the last moment (the rename)."""
-    from sim import output
+    from wmr_asmc.util import files as output
 
     target = tmp_path / "runs.csv"
     target.write_text("old complete content\n")

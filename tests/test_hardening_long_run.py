@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import pytest
 
-from campaign import backend, c_runner
-from model import config
+from wmr_asmc.campaign import backend, c_runner
+from wmr_asmc.model import config
 
 HOUR = 3600.0
 NOISE = [0.005, 0.005, 0.005, 0.01, 0.01]   # x, y [m], theta [rad], v [m/s], w [rad/s]

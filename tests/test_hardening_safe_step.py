@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from model import config, names, reference
-from sim.safe_step import INPUT_LIMITS, INPUT_NAMES, SafeStep, Status
+from wmr_asmc.model import config, names, reference
+from wmr_asmc.sim.safe_step import INPUT_LIMITS, INPUT_NAMES, SafeStep, Status
 
 BAD_VALUES = [np.nan, np.inf, -np.inf, 1e300, -1e300]
 SIZES = {"pose": 3, "velocity": 2, "reference": 7, "state": 4,
@@ -69,7 +69,7 @@ def test_hardening_safe_step_valid_input_matches_raw_function(steps, kind):
     inputs = nominal_inputs()
     result = steps[kind](*(inputs[name] for name in INPUT_NAMES))
     assert result.status == Status.OK
-    from model import functions
+    from wmr_asmc.model import functions
     raw = functions.controller_step(kind)(*(inputs[name] for name in INPUT_NAMES))
     for name, value in zip(functions.STEP_OUTPUTS, raw):
         assert np.array_equal(result.outputs[name], np.asarray(value).ravel()), name

@@ -3,19 +3,17 @@ generated step's instruction count is compared against, must compute the
 same thing as the model's wmr_asmc_step; otherwise the comparison is void."""
 import ctypes
 import subprocess
-import sys
 
 import numpy as np
 import pytest
 
-from model import functions, limits
-from model import names
-from model.config import scenario
+from wmr_asmc.model import functions, limits
+from wmr_asmc.model import names
+from wmr_asmc.model.config import scenario
 
 from test_mcu_toolchain import MCU
 
-sys.path.insert(0, str(MCU / "pil"))
-import replay_io  # noqa: E402
+from wmr_asmc.mcu.pil import replay_io
 
 SRC = MCU / "bench" / "handwritten" / "asmc_step.c"
 FIELDS = [("torque", 2), ("voltage", 2), ("state_next", 4), ("surface", 2),

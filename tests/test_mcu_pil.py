@@ -12,12 +12,11 @@ import sys
 import numpy as np
 import pytest
 
-from model.config import scenario
+from wmr_asmc.model.config import scenario
 
 from test_mcu_toolchain import BUILD, MCU, kv, run_fw
 
-sys.path.insert(0, str(MCU / "pil"))
-import replay_io  # noqa: E402
+from wmr_asmc.mcu.pil import replay_io
 
 TORQUE_REL_TOL = 1e-4  # of the run's torque scale, max |tau| of the double run
 
@@ -71,7 +70,7 @@ def test_replay_recording_reproduces_the_simulation(recorded):
     # The rebuilt inputs drive the double step to the CSV's own torques, so
     # the replay compares against the run that was actually simulated.
     config, inputs, _ = recorded
-    from sim.simulate import simulate
+    from wmr_asmc.sim.simulate import simulate
     table = simulate(config).table
     want = replay_io.host_step_outputs("asmc", inputs, config.controller_vector())
     assert np.allclose(want["torque"][:, 0], table["tau_r"], rtol=1e-9, atol=1e-9)
@@ -119,7 +118,7 @@ def test_bench_instruction_counts_are_deterministic(recorded):
     assert bench(path, stride=600) == bench(path, stride=600)
 
 
-import closed_loop_io  # noqa: E402
+from wmr_asmc.mcu.pil import closed_loop_io
 
 
 @pytest.mark.parametrize("trajectory", ["line", "eight"])
@@ -127,8 +126,8 @@ import closed_loop_io  # noqa: E402
 def test_closed_loop_on_target_matches_host_double_simulation(trajectory, preset, tmp_path):
     # The whole loop on the M4F: HAL tick, control task, typed float ASMC,
     # generated float plant RK4. Compared with sim.simulate in double.
-    from sim.metrics import tracking_metrics
-    from sim.simulate import simulate
+    from wmr_asmc.sim.metrics import tracking_metrics
+    from wmr_asmc.sim.simulate import simulate
 
     proc = subprocess.run(["make", "-C", str(MCU), "-s", "build/pil_closed_loop.elf"],
                           capture_output=True, text=True)

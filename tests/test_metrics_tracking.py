@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from sim.metrics import tracking_metrics
+from wmr_asmc.sim.metrics import tracking_metrics
 
 
 def hand_made() -> dict[str, np.ndarray]:

@@ -7,7 +7,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from model import config, controller, functions
+from wmr_asmc.model import config, controller, functions
 
 #: Finite-difference step = simulation step [s].  The central difference has
 #: truncation error h^2/6 |v_c'''|; after the reaching phase |v_c'''| stays below

@@ -5,7 +5,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from model import functions, tracking
+from wmr_asmc.model import functions, tracking
 
 
 def spec_error(pose, reference_pose):

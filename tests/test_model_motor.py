@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from model import functions
+from wmr_asmc.model import functions
 
 #: realistic preset motor (spec section 6): R_a, k_t, k_b, N
 MOTOR = [2.18, 0.0116, 0.0116, 30.0]

@@ -6,7 +6,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from model import functions, robot
+from wmr_asmc.model import functions, robot
 
 #: (m, I, 2R, r): the two presets of spec section 6 and an arbitrary robot.
 ROBOTS = [(5.0, 2.5, 0.06, 0.15), (5.0, 2.5, 0.30, 0.03), (37.0, 0.8, 0.52, 0.1)]

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from sim import metrics, readme, table1
+from wmr_asmc.sim import metrics, table1
+from wmr_asmc.util import readme_blocks as readme
 
 
 def test_readme_replace_block_replaces_only_between_markers():
@@ -16,10 +17,10 @@ def test_readme_replace_block_replaces_only_between_markers():
 
 def test_readme_table1_block_is_current():
     """The Table 1 in README.md is what `wmr-asmc table1` prints today
-    (regenerate with `python -m sim.readme`)."""
+    (regenerate with `python -m wmr_asmc.sim.readme`)."""
     runs = table1.reproduce("paper")
     table = table1.format_table({case: metrics.tracking_metrics(run.table)
                                  for case, run in runs.items()})
     text = readme.README.read_text(encoding="utf-8")
     assert readme.replace_block(text, "table1", table) == text, \
-        "README Table 1 is stale: run `.venv/bin/python -m sim.readme`"
+        "README Table 1 is stale: run `.venv/bin/python -m wmr_asmc.sim.readme`"

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from model import config
+from wmr_asmc.model import config
 
 #: (scenario, controller, preset, overrides): the reaching phase of both
 #: trajectories, both controllers, the voltage limit with anti-windup, and a

@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from model import config
+from wmr_asmc.model import config
 
 FINAL_ERROR = 0.02
 SETTLE_WINDOW = 10.0      # [s]
@@ -45,7 +45,7 @@ def mean_torque(table, mask):
 
 
 def metrics_of(run):
-    from sim.metrics import tracking_metrics
+    from wmr_asmc.sim.metrics import tracking_metrics
 
     return tracking_metrics(run.table)
 

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from model import config
-from sim import simulate as simulation
+from wmr_asmc.model import config
+from wmr_asmc.sim import simulate as simulation
 
 
 @pytest.mark.parametrize("extra", [-1, 0, 1, 2])
@@ -42,7 +42,7 @@ def test_simulation_rollout_compiled_equals_interpreted(monkeypatch, tmp_path, r
     """The compiled loop (sim/compiled.py) and CasADi's interpreted mapaccum
     evaluate the same step: every row and the final state agree to the bit.
     40 Hz at dt = 1 ms has 25 plant steps per sample, past the unrolled form."""
-    from sim import simulate as rollout
+    from wmr_asmc.sim import simulate as rollout
 
     monkeypatch.setenv("WMR_ASMC_CACHE", str(tmp_path))
     cfg = config.scenario("eight", "asmc").with_values(
@@ -63,7 +63,7 @@ def test_simulation_rollout_theta_r_column_is_continuous(simulated):
     """Spec section 3: theta_r continuous.  The eight's heading passes through
     +-pi, where atan2 would jump by a whole turn; the column must not, and it
     must still be the reference's heading modulo 2 pi."""
-    from model import reference
+    from wmr_asmc.model import reference
 
     run = simulated(config.scenario("eight", "asmc"))
     heading = run.table["theta_r"]

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from model import config
+from wmr_asmc.model import config
 
 from test_simulation_reproduction import FINAL_ERROR, error_norm, final_window
 

@@ -7,9 +7,9 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from model import config as configuration
-from model import functions
-from stability import claims
+from wmr_asmc.model import config as configuration
+from wmr_asmc.model import functions
+from wmr_asmc.stability import claims
 
 FAST = claims.Settings(samples=20_000, bisection_samples=5_000, bisection_steps=12)
 

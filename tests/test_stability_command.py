@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from stability import readme
+from wmr_asmc.stability import readme
 from wmr_asmc import cli
 
 FIELDS = {"claim", "verdict", "worst_value", "worst_point", "region", "n_samples", "tolerance"}

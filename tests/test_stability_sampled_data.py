@@ -4,9 +4,9 @@ sampled simulation on either side of the reported period."""
 import numpy as np
 import pytest
 
-from model import config as configuration
-from sim.simulate import simulate
-from stability import sampled_data
+from wmr_asmc.model import config as configuration
+from wmr_asmc.sim.simulate import simulate
+from wmr_asmc.stability import sampled_data
 
 
 @pytest.fixture(scope="module")
@@ -83,8 +83,8 @@ def test_stability_sampled_data_check_fails_for_too_slow_configured_rate(smc):
 def test_sampled_data_unstable_at_every_period_reports_fail_not_a_crash():
     """A gain so large that no tried period is stable: the limit is 0, and the
     claim reports FAIL with an infinite minimum rate instead of dividing by 0."""
-    from model import config as configuration
-    from stability.sampled_data import check_sampled_data
+    from wmr_asmc.model import config as configuration
+    from wmr_asmc.stability.sampled_data import check_sampled_data
 
     cfg = configuration.scenario("line", "asmc").with_values(
         adaptive={"gamma_max": (1e6, 1e6)})

@@ -8,16 +8,16 @@ import argparse
 import importlib
 import sys
 
-from model.parameters import ConfigError
+from wmr_asmc.model.parameters import ConfigError
 
 __all__ = ["main", "VERBS"]
 
 #: verb -> (module, one-line help).  Public contract: verbs are never renamed.
 VERBS = {
-    "simulate": ("sim.command", "simulate one scenario, write CSV, metrics JSON and figures"),
-    "table1": ("sim.table1", "reproduce the paper's Table 1 beside its numbers"),
-    "check": ("stability.command", "check the paper's Lyapunov claims and the sampled-data limit"),
-    "sweep": ("campaign.command", "Monte Carlo campaign over parameter uncertainty"),
+    "simulate": ("wmr_asmc.sim.command", "simulate one scenario, write CSV, metrics JSON and figures"),
+    "table1": ("wmr_asmc.sim.table1", "reproduce the paper's Table 1 beside its numbers"),
+    "check": ("wmr_asmc.stability.command", "check the paper's Lyapunov claims and the sampled-data limit"),
+    "sweep": ("wmr_asmc.campaign.command", "Monte Carlo campaign over parameter uncertainty"),
 }
 
 

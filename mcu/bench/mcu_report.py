@@ -22,11 +22,10 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 MCU = ROOT / "mcu"
-sys.path[:0] = [str(ROOT), str(MCU / "pil")]
 
-import closed_loop_io  # noqa: E402
-import replay_io  # noqa: E402
-from model.config import scenario  # noqa: E402
+from wmr_asmc.mcu.pil import closed_loop_io
+from wmr_asmc.mcu.pil import replay_io
+from wmr_asmc.model.config import scenario  # noqa: E402
 
 BUDGET_INSN = 1200
 BUDGET_RATIO = 1.1

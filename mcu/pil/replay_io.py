@@ -29,9 +29,9 @@ def record_inputs(config) -> np.ndarray:
     its CSV row: pose and velocity as measured, the reference re-evaluated
     at t_k (the CSV lacks v_r', w_r'), the integral from s = e_c + beta z.
     """
-    from model import names
-    from model.reference import build
-    from sim.simulate import simulate
+    from wmr_asmc.model import names
+    from wmr_asmc.model.reference import build
+    from wmr_asmc.sim.simulate import simulate
 
     run = simulate(config)
     table = run.table
@@ -48,7 +48,7 @@ def record_inputs(config) -> np.ndarray:
 
 def host_step_outputs(kind: str, inputs: np.ndarray, parameters) -> dict[str, np.ndarray]:
     """The double model step (wmr_<kind>_step) on every row of inputs."""
-    from model import functions
+    from wmr_asmc.model import functions
 
     step = functions.controller_step(kind).map(len(inputs))
     p = np.tile(np.asarray(parameters, float).reshape(-1, 1), (1, len(inputs)))

@@ -6,11 +6,13 @@ CC ?= cc
 # No fused multiply-add, so the C and Python simulations agree to the bit everywhere.
 OPTIMIZE ?= -O2 -ffp-contract=off
 WARNINGS := -std=c99 -Wall -Wextra -Werror -pedantic
+# BUILD_ROOT: where the objects go (sim/c_simulator.py points it at the cache).
+BUILD_ROOT ?= .
 ifeq ($(SANITIZE),1)
-BUILD := build-sanitize
+BUILD := $(BUILD_ROOT)/build-sanitize
 OPTIMIZE := -O1 -g -ffp-contract=off -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
 else
-BUILD := build
+BUILD := $(BUILD_ROOT)/build
 endif
 # The raw CasADi Functions only (the typed controller API is not needed here).
 SOURCES := $(filter-out %_controller.c,$(wildcard $(GENERATED)/double/wmr_*.c))
