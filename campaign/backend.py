@@ -64,7 +64,7 @@ SERIES_COLUMNS = ["t", "x", "y", "theta", "v", "w", "x_r", "y_r", "v_r",
 METRIC_COLUMNS = list(metrics.METRIC_NAMES) + [
     "final_position_error", "final_heading_error", "converged", "finite",
     "max_lyapunov", "max_gamma", "gamma_star_1", "gamma_star_2", "max_integral",
-    "saturated_fraction"]
+    "saturated_fraction", "rms"]
 
 #: Samples per CasADi evaluation (bounds the size of one mapaccum).
 CHUNK = 20000

@@ -33,7 +33,7 @@ FUNCTIONS = ["wmr_asmc_step", "wmr_smc_step", "wmr_plant_ode", "wmr_plant_rk4",
 RESULT_NAMES = ["x_e", "y_e", "theta_e", "mse", "chatter", "torque_variation",
                 "voltage_variation", "final_error", "final_position_error",
                 "final_heading_error", "max_lyapunov", "max_gamma", "gamma_star_1",
-                "gamma_star_2", "max_integral", "saturated_fraction"]
+                "gamma_star_2", "max_integral", "saturated_fraction", "rms"]
 
 _TRAJECTORIES = {"line": 0, "eight": 1}
 

@@ -21,6 +21,8 @@ def tracking_metrics(table: dict[str, np.ndarray]) -> dict[str, float]:
 
     ``x_e``, ``y_e``, ``theta_e``: mean absolute error over the N samples [m, m, rad];
     ``mse``: the paper's "MSE", mean sqrt(x_e^2 + y_e^2 + theta_e^2), eq. (51);
+    ``rms``: sqrt(mean(x_e^2 + y_e^2 + theta_e^2)), the root mean square the
+    paper's column might also mean (not excluded by its other columns);
     ``chatter``: the paper's "chatter", mean |v_r - v| [m/s] (a velocity error);
     ``torque_variation``, ``voltage_variation``: total variation of both wheels'
     torque [N m/s] and voltage [V/s] per second of run, which measures real chattering;
@@ -45,4 +47,5 @@ def tracking_metrics(table: dict[str, np.ndarray]) -> dict[str, float]:
         "torque_variation": variation("tau_r", "tau_l"),
         "voltage_variation": variation("volt_r", "volt_l"),
         "final_error": float(norm[-1]),
+        "rms": float(np.sqrt(np.mean(norm**2))),
     }

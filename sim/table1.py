@@ -56,15 +56,16 @@ def reproduce(preset: str = "paper", progress: bool = False) -> dict:
 def format_table(measured: dict) -> str:
     """Markdown table: ours and the paper's, case by case."""
     header = ("| case | ctrl | source | " + " | ".join(_COLUMNS)
-              + " | torque TV [N m/s] | final error |")
+              + " | rms | torque TV [N m/s] | final error |")
     lines = [header, "|" + "---|" * (header.count("|") - 1)]
     for (trajectory, controller), values in measured.items():
         ours = " | ".join(f"{values[c]:.6f}" for c in _COLUMNS)
         lines.append(f"| {trajectory} | {controller.upper()} | wmr-asmc | {ours} | "
-                     f"{values['torque_variation']:.4f} | {values['final_error']:.2e} |")
+                     f"{values['rms']:.6f} | {values['torque_variation']:.4f} | "
+                     f"{values['final_error']:.2e} |")
         paper = PAPER_TABLE1[trajectory, controller]
         lines.append(f"| {trajectory} | {controller.upper()} | paper | "
-                     + " | ".join(f"{paper[c]:.6f}" for c in _COLUMNS) + " | – | – |")
+                     + " | ".join(f"{paper[c]:.6f}" for c in _COLUMNS) + " | – | – | – |")
     return "\n".join(lines)
 
 

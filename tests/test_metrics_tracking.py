@@ -39,6 +39,8 @@ def test_metrics_tracking_hand_made_trajectory():
     assert result["y_e"] == pytest.approx((4 + 0 + 1 + 0) / 4, abs=1e-15)     # 1.25
     assert result["theta_e"] == pytest.approx((0 + 0 + 2 + 1) / 4, abs=1e-15)  # 0.75, wrapped
     assert result["mse"] == pytest.approx((5 + 0 + 3 + 1) / 4, abs=1e-15)     # 2.25
+    # root mean square of the same norms: sqrt((25 + 0 + 9 + 1) / 4)
+    assert result["rms"] == pytest.approx(math.sqrt(35 / 4), abs=1e-15)
     assert result["chatter"] == pytest.approx((0 + 0.25 + 0.25 + 0) / 4, abs=1e-15)  # 0.125
     # total variation per second: tau_r 1+1+1, tau_l 0+0+3, over 3 s -> 2 N m/s
     assert result["torque_variation"] == pytest.approx(6 / 3, abs=1e-15)

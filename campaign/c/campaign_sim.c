@@ -97,7 +97,7 @@ static void simulate(const run_input *in, double *base, double *gammas)
     casadi_entry step = in->kind == 1 ? wmr_asmc_step : wmr_smc_step;
     casadi_entry reference = in->trajectory == 1 ? wmr_reference_eight : wmr_reference_line;
     double plant[WMR_NX_PLANT], state[WMR_NZ];
-    double sum_x = 0, sum_y = 0, sum_theta = 0, sum_norm = 0, sum_chatter = 0;
+    double sum_x = 0, sum_y = 0, sum_theta = 0, sum_norm = 0, sum_chatter = 0, sum_square = 0;
     double torque_variation = 0, voltage_variation = 0, final_norm = 0;
     double final_position = 0, final_heading = 0, star[2] = {0, 0};
     double max_gamma = -INFINITY, max_integral = 0, saturated_count = 0, previous[4] = {0};
@@ -146,6 +146,7 @@ static void simulate(const run_input *in, double *base, double *gammas)
         sum_y += fabs(error[1]);
         sum_theta += fabs(theta_e);
         sum_norm += norm;
+        sum_square += norm * norm;
         sum_chatter += fabs(sample[WMR_REFERENCE_V_R] - plant[WMR_PLANT_STATE_V]);
         if (k > 0) {
             torque_variation += fabs(torque[0] - previous[0]) + fabs(torque[1] - previous[1]);
@@ -203,11 +204,11 @@ static void simulate(const run_input *in, double *base, double *gammas)
     {
         double n = (double)in->samples, duration = in->samples > 1 ? last_t : 1.0;
         printf("1 %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g "
-               "%.17g %.17g %.17g %.17g\n",
+               "%.17g %.17g %.17g %.17g %.17g\n",
                sum_x / n, sum_y / n, sum_theta / n, sum_norm / n, sum_chatter / n,
                torque_variation / duration, voltage_variation / duration, final_norm,
                final_position, final_heading, max_v, max_gamma, star[0], star[1],
-               max_integral, saturated_count / n);
+               max_integral, saturated_count / n, sqrt(sum_square / n));
     }
 }
 

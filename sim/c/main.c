@@ -63,7 +63,7 @@ typedef struct {
 
 /* Streaming form of sim/metrics.py tracking_metrics. */
 typedef struct {
-    double x_e, y_e, theta_e, norm, chatter, torque_variation, voltage_variation;
+    double x_e, y_e, theta_e, norm, square, chatter, torque_variation, voltage_variation;
     double first_t, last_t, final_norm, previous[4];
     long rows;
 } metrics;
@@ -150,6 +150,7 @@ static void add_row(metrics *m, const double *row)
     m->y_e += fabs(y_e);
     m->theta_e += fabs(theta_e);
     m->norm += norm;
+    m->square += norm * norm;
     m->chatter += fabs(row[WMR_CSV_V_R] - row[WMR_CSV_V]);
     m->last_t = row[WMR_CSV_T];
     m->final_norm = norm;
@@ -162,9 +163,10 @@ static void print_metrics(const metrics *m)
     double duration = m->rows > 1 ? m->last_t - m->first_t : 1.0;
     printf("{\"x_e\": %.17g, \"y_e\": %.17g, \"theta_e\": %.17g, \"mse\": %.17g, "
            "\"chatter\": %.17g, \"torque_variation\": %.17g, \"voltage_variation\": %.17g, "
-           "\"final_error\": %.17g}\n",
+           "\"final_error\": %.17g, \"rms\": %.17g}\n",
            m->x_e / n, m->y_e / n, m->theta_e / n, m->norm / n, m->chatter / n,
-           m->torque_variation / duration, m->voltage_variation / duration, m->final_norm);
+           m->torque_variation / duration, m->voltage_variation / duration, m->final_norm,
+           sqrt(m->square / n));
 }
 
 static void write_csv_row(FILE *file, const double *row)
