@@ -13,6 +13,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from .names import ADAPTIVE_LAWS
 from .parameters import (CONTROLLERS, TRAJECTORIES, Adaptive, Config, ConfigError,
                          Kinematic, Motor, Plant, Reference, Robot, Safety, Scenario,
                          Simulation, Sliding)
@@ -102,6 +103,11 @@ SCHEMA: dict[str, tuple[type, dict[str, Field]]] = {
         "rho": Field("pair", **POSITIVE, high=1e8),
         "gamma0": Field("pair", **NONNEGATIVE, high=1e6),
         "gamma_max": Field("pair", **NONNEGATIVE, high=1e6, unit="(0 = unbounded)"),
+        "law": Field("choice", choices=tuple(ADAPTIVE_LAWS)),
+        "sigma": Field("real", **NONNEGATIVE, high=1e6),
+        "e_modification": Field("real", **NONNEGATIVE, high=1e6, unit="1/(m/s)"),
+        "dead_zone": Field("real", **NONNEGATIVE, high=1e6, unit="m/s, rad/s"),
+        "projection_bound": Field("real", **POSITIVE, high=1e6),
     }),
     "safety": (Safety, {
         "anti_windup": Field("bool"),

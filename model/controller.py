@@ -13,6 +13,9 @@ gives the paper's law exactly:
 * ``gamma_max_i``: Gamma_hat_i is held at or below the bound (law (30) alone
   only ever increases it, so a persistent disturbance grows it without end);
 * ``integral_limit_i``: |integral of e_c| held at or below the bound.
+
+The adaptive law (30) is one of :data:`model.names.ADAPTIVE_LAWS`, chosen by
+the ``adaptive_law`` code (:func:`adaptive_rate`); code 0 is the paper's.
 """
 
 from __future__ import annotations
@@ -23,9 +26,13 @@ from . import motor, names, robot, tracking
 from .symbols import unpack
 
 __all__ = ["kinematic_velocity", "kinematic_velocity_rate", "saturation", "control_law",
-           "CONTROLLERS"]
+           "adaptive_rate", "CONTROLLERS", "PROJECTION_LAYER"]
 
 CONTROLLERS = ("smc", "asmc")
+
+#: Relative width of the projection's layer: below (1 - layer) x bound the
+#: projection is the paper's law, above the bound it stops all growth.
+PROJECTION_LAYER = 0.1
 
 
 def saturation(surface, epsilon):
@@ -59,6 +66,39 @@ def kinematic_velocity_rate(error, velocity, reference_velocity, reference_accel
     rate = ca.jtimes(commanded, arguments, direction)
     return ca.substitute([rate], [error_symbol, reference_symbol],
                          [error, reference_velocity])[0]
+
+
+def adaptive_rate(surface, switching, gamma, p) -> ca.SX:
+    """Gamma_hat' (2) of the selected adaptive law.
+
+    With r_i = rho_i s_i sat(s_i, eps), the paper's (30):
+
+    * ``paper`` (0): r_i;
+    * ``sigma`` (1): r_i - rho_i sigma Gamma_hat_i (sigma-modification: a leak
+      towards 0 gives Gamma_hat an equilibrium under a persistent disturbance);
+    * ``e_modification`` (2): r_i - rho_i sigma_e |s_i| Gamma_hat_i (the leak
+      scaled by |s_i|, so it vanishes with the error);
+    * ``dead_zone`` (3): r_i while |s_i| > dead_zone, else 0;
+    * ``projection`` (4): r_i times a factor falling linearly from 1 at
+      (1 - PROJECTION_LAYER) bound to 0 at the bound (a smooth projection onto
+      Gamma_hat_i <= projection_bound; r_i >= 0, so only growth is stopped).
+
+    The code is compared by ranges, so a non-integer code selects a law too.
+    """
+    rho = ca.vertcat(p["rho_1"], p["rho_2"])
+    paper = rho * surface * switching                                       # (30)
+    bound = p["projection_bound"]
+    factor = ca.fmin(ca.fmax((bound - gamma) / (PROJECTION_LAYER * bound), 0), 1)
+    laws = [paper,
+            paper - rho * p["sigma"] * gamma,
+            paper - rho * p["e_modification"] * ca.fabs(surface) * gamma,
+            ca.if_else(ca.fabs(surface) > p["dead_zone"], paper, 0),
+            paper * factor]
+    code = p["adaptive_law"]
+    rate = laws[-1]
+    for index in range(len(laws) - 2, -1, -1):
+        rate = ca.if_else(code < index + 0.5, laws[index], rate)
+    return rate
 
 
 def _hold_below(rate, value, bound):
@@ -112,7 +152,7 @@ def control_law(kind: str, pose, velocity, reference, state, parameters) -> dict
     switching = saturation(surface, p["epsilon"])                            # (29)
     if kind == "asmc":
         gain = gamma                                                         # (31)
-        gamma_rate = ca.vertcat(p["rho_1"], p["rho_2"]) * surface * switching  # (30)
+        gamma_rate = adaptive_rate(surface, switching, gamma, p)              # (30)
     else:
         gain = ca.vertcat(p["switching_gain_1"], p["switching_gain_2"])       # (28)
         gamma_rate = ca.SX.zeros(2)

@@ -88,6 +88,11 @@ class Adaptive:
     rho: tuple[float, float] = (50.0, 50.0)     #: [1/s^2] (Gamma_hat' = rho s sat(s))
     gamma0: tuple[float, float] = (0.0, 0.0)    #: Gamma_hat(0)
     gamma_max: tuple[float, float] = (0.0, 0.0)  #: bound; 0 = unbounded
+    law: str = "paper"             #: one of ADAPTIVE_LAWS (model.controller.adaptive_rate)
+    sigma: float = 0.01            #: sigma-modification leakage
+    e_modification: float = 0.25   #: e-modification leakage
+    dead_zone: float = 0.025       #: dead-zone half width on |s_i| [m/s, rad/s] (eps/2)
+    projection_bound: float = 5.0  #: projection bound on Gamma_hat_i
 
 
 @dataclass(frozen=True)
@@ -187,6 +192,9 @@ class Config:
             "integral_limit_2": sa.integral_limit[1],
             "anti_windup": 1.0 if sa.anti_windup else 0.0,
             "sample_period": self.sample_period,
+            "adaptive_law": float(names.ADAPTIVE_LAWS.index(a.law)),
+            "sigma": a.sigma, "e_modification": a.e_modification,
+            "dead_zone": a.dead_zone, "projection_bound": a.projection_bound,
         }
         return [float(values[n]) for n in names.CONTROLLER_PARAMETERS]
 

@@ -38,6 +38,10 @@ NUMERIC = {
     "adaptive.rho": ("pair", [50.0, 50.0], 0.0, True),          # rho_i > 0
     "adaptive.gamma0": ("pair", [0.0, 0.0], 0.0, False),
     "adaptive.gamma_max": ("pair", [0.0, 0.0], 0.0, False),     # 0 = unbounded
+    "adaptive.sigma": ("real", 0.01, 0.0, False),
+    "adaptive.e_modification": ("real", 0.25, 0.0, False),
+    "adaptive.dead_zone": ("real", 0.025, 0.0, False),
+    "adaptive.projection_bound": ("real", 5.0, 0.0, True),      # bound > 0
     "safety.integral_limit": ("pair", [0.0, 0.0], 0.0, False),  # 0 = unbounded
     "plant.mass_scale": ("real", 1.0, 0.0, True),
     "plant.inertia_scale": ("real", 1.0, 0.0, True),
@@ -53,6 +57,7 @@ NUMERIC = {
 CHOICES = {
     "scenario.trajectory": ("line", "eight"),
     "scenario.controller": ("smc", "asmc"),
+    "adaptive.law": ("paper", "projection"),
 }
 BOOLEANS = ["safety.anti_windup", "scenario.disturbance", "scenario.payload"]
 TEXTS = ["reference.x", "reference.y"]
