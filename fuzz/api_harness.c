@@ -4,8 +4,8 @@
  * and driven by tests/test_hardening_c_api.py, which compares it with the
  * Python guard sim/safe_step.py.  One input line:
  *
- *   kind init_parameters[24] init_gamma[2] pose[3] velocity[2] reference[7]
- *        state[4] parameters[24]
+ *   kind init_parameters[WMR_NP_CONTROLLER] init_gamma[2] pose[3] velocity[2] reference[7]
+ *        state[4] parameters[WMR_NP_CONTROLLER]
  *
  * (kind: 0 = SMC, 1 = ASMC; numbers as strtod reads them: decimal, hex float,
  * nan, inf).  The harness initialises a controller with init_parameters (and

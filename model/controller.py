@@ -206,6 +206,10 @@ def sampled_update(state, update_rate, parameters) -> ca.SX:
     for i, bound in enumerate((p["integral_limit_1"], p["integral_limit_2"])):
         limit = motor.effective_limit(bound)
         parts.append(ca.fmin(ca.fmax(advanced[i], -limit), limit))
+    # The projection law's bound is exact in the sampled form too: one step of
+    # the continuous law from just below the bound may overshoot it.
+    projection = p["adaptive_law"] > len(names.ADAPTIVE_LAWS) - 1.5
     for i, bound in enumerate((p["gamma_max_1"], p["gamma_max_2"])):
-        parts.append(ca.fmin(advanced[2 + i], motor.effective_limit(bound)))
+        gamma = ca.fmin(advanced[2 + i], motor.effective_limit(bound))
+        parts.append(ca.if_else(projection, ca.fmin(gamma, p["projection_bound"]), gamma))
     return ca.vertcat(*parts)

@@ -78,7 +78,7 @@ def test_handwritten_asmc_step_matches_model_step(hw_step, preset):
 GENERATED = MCU.parent / "generated" / "float"
 GUARDED_SRC = [SRC, MCU / "bench" / "handwritten" / "asmc_guarded.c"] + [
     GENERATED / f"{name}.c" for name in ("wmr_asmc_controller", "wmr_controller", "wmr_asmc_step")]
-# Both steps on each row (16 inputs, its own 24 parameters); per step: status,
+# Both steps on each row (16 inputs, its own WMR_NP_CONTROLLER parameters); per step: status,
 # then torque 2, voltage 2, surface 2, velocity_error 2, tracking_error 3,
 # saturated, the state after the call 4.
 HARNESS = r"""
@@ -86,7 +86,7 @@ HARNESS = r"""
 #include "wmr_asmc_controller.h"
 #include "asmc_guarded.h"
 
-enum { ROW = 16, NP = 24, OUT = 17 };
+enum { ROW = 16, NP = WMR_NP_CONTROLLER, OUT = 17 };
 
 static void pack(float *o, int status, const float *t, const float *v, const float *s,
                  const float *e, const float *q, int saturated, const float *state)
@@ -142,7 +142,8 @@ def both_steps(tmp_path_factory):
 
     def call(rows, parameters, valid_parameters):
         rows = np.ascontiguousarray(rows, np.float32)
-        parameters = np.ascontiguousarray(np.broadcast_to(parameters, (len(rows), 24)), np.float32)
+        parameters = np.ascontiguousarray(
+            np.broadcast_to(parameters, (len(rows), len(names.CONTROLLER_PARAMETERS))), np.float32)
         typed = np.zeros((len(rows), 17), np.float32)
         guarded = np.zeros_like(typed)
         assert fn(len(rows), rows, parameters, np.ascontiguousarray(valid_parameters, np.float32),

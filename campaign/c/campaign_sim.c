@@ -15,7 +15,7 @@
  *
  * Usage: campaign_sim FINAL_WINDOW < runs.  stdin, one run per line:
  *   kind trajectory steps_per_sample samples dt noise_seed noise_std[5]
- *   controller_parameters[24] plant_parameters[12] nominal_plant_parameters[12]
+ *   controller_parameters[WMR_NP_CONTROLLER] plant_parameters[12] nominal_plant_parameters[12]
  *   initial_state[9]
  * (kind: 0 = SMC, 1 = ASMC; trajectory: 0 = line, 1 = eight).  stdout, one
  * line per run: "0" if the run went non-finite, else "1" and the numbers of

@@ -5,6 +5,8 @@
 
 #include <stdint.h>
 
+#include "wmr_dimensions.h"
+
 #define CLOSED_LOOP_MAGIC 0x434D4D57u /* "WMMC" */
 #define CLOSED_LOOP_VERSION 1u
 
@@ -17,8 +19,8 @@ typedef struct {
     float dt_s;                 /* plant RK4 step [s] */
     float q0[3];                /* initial pose [m, m, rad], at rest */
     float initial_gamma[2];     /* Gamma_hat(0) */
-    float controller[24];       /* CONTROLLER_PARAMETERS */
-    float plant[12];            /* PLANT_PARAMETERS */
+    float controller[WMR_NP_CONTROLLER];  /* CONTROLLER_PARAMETERS */
+    float plant[WMR_NP_PLANT];            /* PLANT_PARAMETERS */
 } closed_loop_config_t;
 
 typedef struct {

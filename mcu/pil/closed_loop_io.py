@@ -6,6 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
+from wmr_asmc.model import names
+
 MAGIC = 0x434D4D57  # "WMMC"
 VERSION = 1
 TRAJECTORY = {"line": 0, "eight": 1}
@@ -20,7 +22,8 @@ def write_config(path: Path, config) -> int:
     samples = int(round(config.scenario.duration / config.sample_period)) + 1
     controller = config.controller_vector()
     plant = config.plant_vector()
-    assert len(controller) == 24 and len(plant) == 12
+    assert (len(controller) == len(names.CONTROLLER_PARAMETERS)
+            and len(plant) == len(names.PLANT_PARAMETERS))
     gamma0 = config.initial_controller_state()[2:4]
     header = struct.pack("<5I", MAGIC, VERSION, TRAJECTORY[config.scenario.trajectory],
                          config.steps_per_sample, samples)

@@ -11,9 +11,11 @@
 
 #include <stdint.h>
 
+#include "wmr_dimensions.h"
+
 #define REPLAY_MAGIC 0x52524D57u /* "WMRR" */
 #define REPLAY_VERSION 1u
-#define REPLAY_PARAMETERS 24u    /* model/names.py CONTROLLER_PARAMETERS */
+#define REPLAY_PARAMETERS ((uint32_t)WMR_NP_CONTROLLER) /* model/names.py CONTROLLER_PARAMETERS */
 
 typedef struct {
     uint32_t magic;
