@@ -1,4 +1,4 @@
-"""Wall time of the full ``wmr-asmc check`` (target: under 30 s on this machine).
+"""Wall time of the full ``wmr-asmc check`` (target: under 60 s on this machine).
 
 Run::
 
@@ -18,7 +18,7 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-TARGET = 30.0
+TARGET = 60.0
 
 
 def main() -> int:

@@ -22,13 +22,17 @@ from wmr_asmc.model.parameters import Config
 from wmr_asmc.sim.metrics import wrap_angle
 from wmr_asmc.sim.simulate import simulate
 
-from . import lyapunov, reevaluate
+from . import certificate, interval, lyapunov, reevaluate
 from .search import Box, Worst, maximise
 
 __all__ = ["Settings", "Objective", "base_box", "disturbance_bound", "true_scale",
            "check_claims", "CLAIMS"]
 
-CLAIMS = ["eq36", "eq36_vr_negative", "eq40", "theorem1", "reaching_smc"]
+#: Claim ids (public JSON); the paper's, then the corrected theorem and the
+#: adaptive-law variants of :mod:`stability.corrected`.
+CLAIMS = ["eq36", "eq36_vr_negative", "eq40", "theorem1", "reaching_smc", "theorem1_corrected",
+          "adaptive_paper", "adaptive_sigma", "adaptive_e_modification", "adaptive_dead_zone",
+          "adaptive_projection"]
 
 
 @dataclass(frozen=True)
@@ -41,6 +45,7 @@ class Settings:
     tolerance: float = 1e-9    #: a FAIL needs a value above this
     bisection_samples: int = 20_000
     bisection_steps: int = 16
+    certificate_boxes: int = 40_000    #: branch-and-bound budget per PASS objective (boxes)
 
 
 @dataclass
@@ -53,6 +58,7 @@ class Objective:
     gamma_star: tuple
     claim: str           #: which re-evaluation applies (see reevaluate.value)
     primary: bool = True  #: reported as the claim's worst value when all pass
+    headline: bool = False  #: when it fails, its point is the one reported
 
 
 def disturbance_bound(config: Config) -> tuple[float, float]:
@@ -141,12 +147,20 @@ class _Checker:
                    for o in objectives)
 
     def result(self, name: str, statement: str, objectives: list[Objective],
-               region_notes: dict) -> dict:
-        """Check every objective; the worst one decides and is reported."""
+               region_notes: dict, hypotheses=None) -> dict:
+        """Check every objective; the worst one decides and is reported.
+
+        ``hypotheses(point) -> list`` of ``{"hypothesis", "holds", ...}``:
+        what the claim assumes, evaluated at the reported point, so a
+        counterexample is seen to satisfy them.  A PASS is then attempted as a
+        proof (:mod:`stability.certificate`); a FAIL's point is re-evaluated in
+        interval arithmetic.
+        """
         found = [(objective, self.worst(objective)) for objective in objectives]
         tolerance = self.settings.tolerance
         failing = [(o, w) for o, w in found if w.value > tolerance]
-        objective, worst = max(failing or [(o, w) for o, w in found if o.primary],
+        headline = [(o, w) for o, w in failing if o.headline]
+        objective, worst = max(headline or failing or [(o, w) for o, w in found if o.primary],
                                key=lambda item: item[1].value)
         verdict = "FAIL" if failing else "PASS"
         point = worst.named_point()
@@ -163,12 +177,47 @@ class _Checker:
                     f"({'optimiser' if worst.from_optimiser else 'sampling'}); "
                     f"re-evaluated by finite differences along the model's vector field: "
                     f"{again:.6g}")
-        return {"claim": name, "statement": statement, "verdict": verdict,
-                "worst_value": worst.value, "worst_point": point,
-                "worst_objective": objective.label, "reevaluated_value": again,
-                "region": region, "n_samples": samples, "n_starts": sum(w.n_starts for _, w in found),
-                "tolerance": tolerance, "evidence": evidence,
-                "objectives": {o.label: w.value for o, w in found}}
+        out = {"claim": name, "statement": statement, "verdict": verdict,
+               "worst_value": worst.value, "worst_point": point,
+               "worst_objective": objective.label, "reevaluated_value": again,
+               "region": region, "n_samples": samples, "n_starts": sum(w.n_starts for _, w in found),
+               "tolerance": tolerance, "evidence": evidence,
+               "objectives": {o.label: w.value for o, w in found},
+               "hypotheses": hypotheses(point) if hypotheses else [],
+               "certificate": None}
+        if verdict == "FAIL":
+            enclosure = interval.IntervalFunction(objective.function).at_point(
+                worst.point, objective.gamma_star)
+            out["interval_value"] = list(enclosure)
+            out["counterexample_certified"] = enclosure[0] > tolerance
+        else:
+            self.certify(out, objectives)
+        return out
+
+    def certify(self, out: dict, objectives: list[Objective]) -> None:
+        """Branch and bound over every objective's box: PROVED when all close."""
+        attempts, certificates = {}, []
+        objectives = [o for o in objectives if o.primary]
+        for objective in objectives:
+            outcome = certificate.prove(interval.IntervalFunction(objective.function),
+                                        objective.box, objective.gamma_star,
+                                        self.settings.tolerance,
+                                        max_boxes=self.settings.certificate_boxes)
+            attempts[objective.label] = outcome.summary()
+            certificates.append(outcome.certificate(objective.box, self.settings.tolerance))
+            if outcome.status != "proved":
+                break
+        out["certificate_attempt"] = attempts
+        if all(certificates):
+            first = certificates[0]
+            box = (first["box"] if len(objectives) == 1
+                   else {o.label: c["box"] for o, c in zip(objectives, certificates)})
+            out["certificate"] = {
+                "method": first["method"], "box": box, "tolerance": first["tolerance"],
+                "boxes": sum(c["boxes"] for c in certificates),
+                "depth": max(c["depth"] for c in certificates),
+                "seconds": round(sum(c["seconds"] for c in certificates), 3)}
+            out["verdict"] = "PROVED"
 
     def bisect(self, build, passing, failing, geometric=False) -> tuple[float, dict]:
         """Boundary between a passing and a failing value of a region parameter.
@@ -229,11 +278,38 @@ def _eq36_objectives(checker: _Checker, v_r_range) -> list[Objective]:
                       box, zero, "eq36_residual_neg", primary=False)]
 
 
+def _within(name: str, value: float, low: float, high: float, slack: float = 1e-12) -> dict:
+    """One hypothesis 'low <= name <= high' evaluated at a point."""
+    return {"hypothesis": f"{low:g} <= {name} <= {high:g}", "value": value,
+            "holds": bool(low - slack <= value <= high + slack)}
+
+
+def _fixed(point: dict, names_: list[str], value: float = 0.0) -> dict:
+    values = {n: point[n] for n in names_}
+    return {"hypothesis": " = ".join(names_) + f" = {value:g}", "value": values,
+            "holds": all(abs(v - value) <= 1e-12 for v in values.values())}
+
+
+def _bounded_delta(delta, gamma_star, label="|delta_i| <= Gamma*_i") -> dict:
+    """The theorem's |delta_i| <= Gamma*_i, delta the lumped uncertainty (25)."""
+    return {"hypothesis": label, "value": [float(d) for d in delta],
+            "gamma_star": [float(g) for g in gamma_star],
+            "holds": bool(all(abs(d) <= g + 1e-12 for d, g in zip(delta, gamma_star)))}
+
+
+def _kinematic_hypotheses(v_r_range):
+    def hypotheses(point):
+        return [_fixed(point, ["e_v", "e_w", "s1", "s2"]) | {
+                    "hypothesis": "v = v_c, w = w_c (e_c = 0, s = 0, integral 0)"},
+                _within("v_r", point["v_r"], *v_r_range)]
+    return hypotheses
+
+
 def check_eq36(checker: _Checker) -> dict:
     result = checker.result(
         "eq36", "V1' = -k1 x_e^2 - (k3/k2) v_r sin^2(theta_e) <= 0 with v = v_c, w = w_c, v_r >= 0",
         _eq36_objectives(checker, (0, 1)),
-        {"velocity": "v = v_c, w = w_c (eq. 7)"})
+        {"velocity": "v = v_c, w = w_c (eq. 7)"}, _kinematic_hypotheses((0, 1)))
     result["identity_residual"] = max(abs(result["objectives"]["identity_residual"]),
                                       abs(result["objectives"]["-identity_residual"]))
     return result
@@ -243,16 +319,16 @@ def check_eq36_negative(checker: _Checker) -> dict:
     objectives = _eq36_objectives(checker, (-1, 0))
     result = checker.result(
         "eq36_vr_negative", "(36) V1' <= 0 over a region with v_r < 0", objectives[:1],
-        {"velocity": "v = v_c, w = w_c (eq. 7)"})
+        {"velocity": "v = v_c, w = w_c (eq. 7)"}, _kinematic_hypotheses((-1, 0)))
     if result["verdict"] == "FAIL":
         lowest, confirmed = checker.bisect(lambda low: _eq36_objectives(checker, (low, 1))[:1],
                                            passing=-1e-12, failing=-1.0, geometric=True)
         held = _eq36_objectives(checker, (lowest, 1))[:1]
+        allowed = (checker.settings.tolerance * checker.config.kinematic.k2
+                   / checker.config.kinematic.k3)
         result["holds_under"] = {
-            "condition": f"v_r >= {lowest:.3g} (bisection on the lower end of v_r; "
-                         f"the tolerance allows |v_r| up to tol k2/k3 = "
-                         f"{checker.settings.tolerance * checker.config.kinematic.k2 / checker.config.kinematic.k3:.3g}):"
-                         " V1' <= 0 needs v_r >= 0, as the paper says",
+            "condition": f"v_r >= {lowest:.3g} (bisection on the lower end of v_r; the "
+                         f"tolerance allows |v_r| up to tol k2/k3 = {allowed:.3g})",
             "v_r_min": lowest, "region": held[0].box.describe(), **confirmed}
     return result
 
@@ -272,43 +348,60 @@ def _eq40_objectives(checker: _Checker, layer_width: float) -> list[Objective]:
                       disturbance_bound(config), "eq40")]
 
 
+def _delta_hypotheses(gamma_star, extra=None):
+    """|delta_i| <= Gamma*_i for the box's delta, which is the whole lumped
+    uncertainty when the plant is nominal; plus ``extra(point)``."""
+    def hypotheses(point):
+        found = [{"hypothesis": "nominal m, I: the lumped uncertainty (25) is the box's delta",
+                  "holds": True},
+                 _bounded_delta((point["delta1"], point["delta2"]), gamma_star)]
+        return found + (extra(point) if extra else [])
+    return hypotheses
+
+
 def check_eq40(checker: _Checker) -> dict:
+    config = checker.config
+    bound = disturbance_bound(config)
     result = checker.result(
         "eq40", "V2' <= 0 along the ASMC closed loop with the adaptive law (30), |delta_i| <= Gamma*_i",
         _eq40_objectives(checker, 0.0),
-        {"gamma_star": list(disturbance_bound(checker.config)),
-         "plant": "nominal m, I; delta free in the box (lumped uncertainty (25))"})
+        {"gamma_star": list(bound),
+         "plant": "nominal m, I; delta free in the box (lumped uncertainty (25))"},
+        _delta_hypotheses(bound))
     if result["verdict"] == "FAIL":
         width, confirmed = checker.bisect(lambda w: _eq40_objectives(checker, w),
                                           passing=2.0, failing=0.0)
         held = _eq40_objectives(checker, width)
-        run = _tail(checker.simulation(checker.config.scenario.trajectory, payload=False))
+        point = result["worst_point"]
+        epsilon, rho = config.sliding.epsilon, config.adaptive.rho
+        growth = [rho[i] * point[f"s{i + 1}"] * max(-1.0, min(1.0, point[f"s{i + 1}"] / epsilon))
+                  for i in range(2)]
+        inside = [abs(point[f"s{i + 1}"]) / epsilon for i in range(2)]
         result["holds_under"] = {
-            "condition": f"|s_i| >= {width:.4g} eps for both channels, i.e. outside the "
-                         "boundary layer: inside it sat(s, eps) = s/eps and "
-                         "-Gamma* s^2/eps cannot dominate |s delta|, so s is only "
-                         "ultimately bounded (to the layer), and Gamma_hat' = rho s^2/eps > 0 "
-                         "there keeps growing: V2 is not bounded",
-            "layer_width": width,
-            "largest_inside_layer": result["worst_value"],
+            "condition": f"|s_i| >= {width:.4g} eps for both channels (bisection on the "
+                         f"boundary-layer width); the counterexample has |s_i|/eps = "
+                         f"{inside[0]:.3g}, {inside[1]:.3g} and there Gamma_hat' = rho s sat(s) = "
+                         f"{growth[0]:.4g}, {growth[1]:.4g}",
+            "layer_width": width, "largest_inside_layer": result["worst_value"],
+            "gamma_rate_at_counterexample": growth,
             "region": held[0].box.describe(), **confirmed,
-            "simulation": {checker.config.scenario.trajectory: run}}
+            "simulation": {config.scenario.trajectory: _tail(
+                checker.simulation(config.scenario.trajectory, payload=False))}}
     return result
 
 
-def _theorem_objectives(checker: _Checker, gamma_star, restricted: bool) -> list[Objective]:
-    """V' = V1' + V2' along the complete loop: true m, I, velocity errors, delta."""
+def _theorem_objectives(checker: _Checker, gamma_star) -> list[Objective]:
+    """V' = V1' + V2' along the complete loop, nominal m, I, the lumped
+    uncertainty the box's delta with |delta_i| <= Gamma*_i (the theorem's
+    hypothesis by construction): on the sliding surface s = 0 (the headline)
+    and over the whole box."""
     config = checker.config
-    model = checker.model("asmc", true_scale(config), integral_free=not restricted)
+    model = checker.model("asmc")
     box = base_box(config)
-    if restricted:
-        epsilon = config.sliding.epsilon
-        box = box.with_ranges(e_v=(0, 0), e_w=(0, 0),
-                              s1=outside_layer(10 * epsilon, epsilon),
-                              s2=outside_layer(10 * epsilon, epsilon))
     function = model.function("v_rate", model.rate(model.v1 + model.v2))
-    return [Objective("V_rate", function, box, tuple(gamma_star),
-                      "theorem1_restricted" if restricted else "theorem1")]
+    return [Objective("V_rate_on_surface", function, box.with_ranges(s1=(0, 0), s2=(0, 0)),
+                      tuple(gamma_star), "theorem1", headline=True),
+            Objective("V_rate", function, box, tuple(gamma_star), "theorem1")]
 
 
 def _tail(run) -> dict:
@@ -326,52 +419,60 @@ def _tail(run) -> dict:
             "gamma_at_end": [float(table["gamma1"][-1]), float(table["gamma2"][-1])]}
 
 
+def kinematic_rate(config: Config, point: dict) -> float:
+    """V1' = -k1 x_e^2 - (k3/k2) v_r sin^2 theta_e + x_e e_v + sin(theta_e) e_w / k2:
+    (34) along (6) with v = v_c - e_v, w = w_c - e_w, by hand (the y_e terms cancel)."""
+    k = config.kinematic
+    return (-k.k1 * point["x_e"]**2 - (k.k3 / k.k2) * point["v_r"] * math.sin(point["theta_e"])**2
+            + point["x_e"] * point["e_v"] + math.sin(point["theta_e"]) * point["e_w"] / k.k2)
+
+
+def lumped_uncertainty(checker: _Checker, scale, point: dict) -> list[float]:
+    """delta of (25) at a box point for true/nominal m, I = ``scale``: the true
+    velocity rate minus the nominal one, plus the box's tau_d."""
+    true, nominal = checker.model("asmc", scale), checker.model("asmc")
+    difference = true.at_point(true.field[3:5]) - nominal.at_point(nominal.field[3:5])
+    function = ca.Function("lumped", [true.xi, nominal.xi], [difference])
+    xi = ca.DM([point[n] for n in lyapunov.VARIABLES])
+    extra = np.asarray(function(xi, xi)).ravel()
+    return [float(extra[0] + point["delta1"]), float(extra[1] + point["delta2"])]
+
+
 def check_theorem1(checker: _Checker) -> dict:
     config = checker.config
     bound = disturbance_bound(config)
-    scale = true_scale(config)
     result = checker.result(
-        "theorem1", "V = V1 + V2: V' <= 0 along the complete closed loop (ASMC, true m, I "
-        "differ from nominal, velocity errors, disturbance |tau_d,i| <= Gamma*_i)",
-        _theorem_objectives(checker, bound, restricted=False),
-        {"gamma_star": list(bound), "true_over_nominal": {"mass": scale[0], "inertia": scale[1]},
-         "plant": "delta = Delta_E tau from the true m, I (model) + free tau_d in the box"})
-    if result["verdict"] == "FAIL":
-        top = 1e4
-        restricted_at_top = _theorem_objectives(checker, (top, top), True)
-        if checker.passes(restricted_at_top):
-            needed, confirmed = checker.bisect(
-                lambda g: _theorem_objectives(checker, (g, g), True),
-                passing=top, failing=max(bound[0], 1e-3), geometric=True)
-            held = _theorem_objectives(checker, (needed, needed), True)
-            condition = (f"only on the slice where the integral of e_c is 0 (e_c = s), "
-                         f"outside the boundary layer (|s_i| >= eps), and with Gamma*_i >= "
-                         f"{needed:.4g} (the uncertainty Delta_E tau grows with Gamma_hat "
-                         f"and the cross terms x_e e_v, sin(theta_e) e_w/k2 of V1' must be "
-                         f"dominated). V omits the integral state, so V' > 0 wherever "
-                         f"s = 0 and the integral is not: V is not a Lyapunov function of "
-                         f"the complete loop")
-            held_region = {"gamma_star_min": needed, "region": held[0].box.describe(),
-                           **confirmed}
-        else:
-            condition = "no Gamma* up to 1e4 makes V' <= 0 even on the restricted slice"
-            held_region = {}
-        # The integral state is not in V: on the slice s = 0 no Gamma* helps.
-        on_surface = _theorem_objectives(checker, (top, top), False)[0]
-        on_surface.box = on_surface.box.with_ranges(s1=(0, 0), s2=(0, 0))
-        slice_worst = checker.worst(on_surface)
-        held_region["on_surface_s_zero"] = {
-            "gamma_star": [top, top], "worst_value": slice_worst.value,
-            "worst_point": slice_worst.named_point(),
-            "reevaluated_value": reevaluate.value(config, "theorem1", slice_worst.named_point(),
-                                                  (top, top))}
-        runs = {trajectory: _tail(checker.simulation(trajectory, payload=True))
-                for trajectory in ("line", "eight")}
-        result["holds_under"] = {
-            "condition": condition + "; simulated, the loop is ultimately bounded "
-                         "(payload +{:.0%} m, I from t = {:g} s, disturbance on)".format(
-                             config.scenario.payload_factor, config.scenario.payload_time),
-            **held_region, "simulation": runs}
+        "theorem1", "V = V1 + V2: V' <= 0 along the complete closed loop (ASMC, velocity errors, "
+        "lumped uncertainty |delta_i| <= Gamma*_i)",
+        _theorem_objectives(checker, bound),
+        {"gamma_star": list(bound),
+         "plant": "nominal m, I; the lumped uncertainty delta = Delta_E tau + tau_d (25) is "
+                  "free in the box, which is the theorem's hypothesis |delta_i| <= Gamma*_i"},
+        _delta_hypotheses(bound, lambda p: [
+            {"hypothesis": "on the sliding surface s = 0", "value": [p["s1"], p["s2"]],
+             "holds": p["s1"] == 0 and p["s2"] == 0}]))
+    point = result["worst_point"]
+    by_hand = kinematic_rate(config, point)
+    result["on_surface"] = {
+        "kinematic_rate_by_hand": by_hand,
+        "identity_residual": result["worst_value"] - by_hand,
+        "integral_state": [(point["s1"] - point["e_v"]) / config.sliding.beta,
+                           (point["s2"] - point["e_w"]) / config.sliding.beta]}
+    # The search the theorem's wording suggests (the true robot heavier by the
+    # payload) reaches larger V', but its lumped delta breaks the hypothesis.
+    scale = true_scale(config)
+    heavy = checker.model("asmc", scale)
+    heavy_objective = Objective("V_rate_true_plant", heavy.function(
+        "v_rate_true", heavy.rate(heavy.v1 + heavy.v2)), base_box(config), bound, "theorem1")
+    worst = checker.worst(heavy_objective)
+    lumped = lumped_uncertainty(checker, scale, worst.named_point())
+    result["true_plant_search"] = {
+        "true_over_nominal": {"mass": scale[0], "inertia": scale[1]},
+        "worst_value": worst.value, "worst_point": worst.named_point(),
+        "lumped_delta": lumped,
+        "hypothesis": _bounded_delta(lumped, bound)}
+    result["simulation"] = {trajectory: _tail(checker.simulation(trajectory, payload=True))
+                            for trajectory in ("line", "eight")}
     return result
 
 
@@ -396,23 +497,27 @@ def _reaching_objectives(checker: _Checker, bound) -> list[Objective]:
 def check_reaching(checker: _Checker) -> dict:
     config = checker.config
     bound = disturbance_bound(config)
+    epsilon = config.sliding.epsilon
     result = checker.result(
         "reaching_smc", "s_i s_i' < 0 for the SMC (28) outside the boundary layer (|s_i| >= eps), "
         "|delta_i| <= Gamma*_i",
         _reaching_objectives(checker, bound),
         {"switching_gain": list(config.sliding.switching_gain), "delta_bound": list(bound),
-         "plant": "nominal m, I; delta free in the box"})
+         "plant": "nominal m, I; delta free in the box"},
+        _delta_hypotheses(bound, lambda p: [
+            {"hypothesis": "|s_i| >= eps in the channel checked",
+             "value": [p["s1"], p["s2"]],
+             "holds": max(abs(p["s1"]), abs(p["s2"])) >= epsilon * (1 - 1e-12)}]))
     gains = config.sliding.switching_gain
-    result["margin"] = ("worst s_i s_i' = {:.4g} at |s_i| = eps: the SMC reaches the layer "
-                        "while K_i > |delta_i| (K = {}, Gamma* = {})").format(
-                            result["worst_value"], list(gains), list(bound))
+    result["margin"] = {"worst": result["worst_value"], "switching_gain": list(gains),
+                        "gamma_star": list(bound)}
     if result["verdict"] == "FAIL":
         largest, confirmed = checker.bisect(lambda b: _reaching_objectives(checker, (b, b)),
                                             passing=0.0, failing=max(bound))
         held = _reaching_objectives(checker, (largest, largest))
         result["holds_under"] = {
-            "condition": f"|delta_i| <= {largest:.4g} (the switching gain must exceed the "
-                         f"uncertainty: K = {list(gains)})",
+            "condition": f"|delta_i| <= {largest:.4g} (bisection on the uncertainty bound; "
+                         f"K = {list(gains)})",
             "delta_bound": largest, "region": held[0].box.describe(), **confirmed}
     return result
 
@@ -420,7 +525,10 @@ def check_reaching(checker: _Checker) -> dict:
 def check_claims(config: Config, settings: Settings | None = None,
                  only: list[str] | None = None) -> list[dict]:
     """Results of the Lyapunov claims, in the order of :data:`CLAIMS`."""
+    from . import corrected   # it builds on this module's checker
+
     checker = _Checker(config, settings or Settings())
     checks = {"eq36": check_eq36, "eq36_vr_negative": check_eq36_negative,
-              "eq40": check_eq40, "theorem1": check_theorem1, "reaching_smc": check_reaching}
+              "eq40": check_eq40, "theorem1": check_theorem1, "reaching_smc": check_reaching,
+              **corrected.CHECKS}
     return [checks[name](checker) for name in CLAIMS if only is None or name in only]

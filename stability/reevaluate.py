@@ -38,7 +38,7 @@ def _setup(claim: str):
     """(kind, true scale?, integral free?) of each claim's closed loop."""
     if claim.startswith("reaching"):
         return "smc", False, True
-    if claim == "theorem1":
+    if claim == "theorem1_true_plant":
         return "asmc", True, True
     if claim == "theorem1_restricted":
         return "asmc", True, False
@@ -102,8 +102,23 @@ def value(config: Config, claim: str, point: dict, gamma_star) -> float:
                       "eq36_residual_neg": claimed - derivative}[claim])
     if claim == "eq40":
         return float(rate(v2))
+    if claim == "theorem1_corrected":
+        from .corrected import ultimate_bound   # corrected imports this module's users
+        constants = ultimate_bound(config)
+
+        def w(x):
+            s, z = surface(x), x[10:12]
+            return 0.5 * s @ s + constants["c"] / 2 * z @ z
+        return float(rate(w) + constants["alpha"] * w(state) - constants["d"])
     if claim.startswith("theorem1"):
         return float(rate(v1) + rate(v2))
+    if claim.startswith("adaptive_rate_"):
+        return float(direction[12 + int(claim[-1]) - 1])
+    if claim.startswith("adaptive_"):
+        channel = int(claim[-1]) - 1
+        rho = (gains["rho_1"], gains["rho_2"])[channel]
+        return float(rate(lambda x: 0.5 * surface(x)[channel]**2
+                          + (x[12 + channel] - gamma_star[channel])**2 / (2 * rho)))
     if claim.startswith("reaching_"):
         channel = int(claim[-1]) - 1
         return float(point[f"s{channel + 1}"] * rate(lambda x: surface(x)[channel]))

@@ -62,6 +62,9 @@ KEY_VARIABLES = {
     "eq40": ["s1", "s2", "delta1", "delta2"],
     "theorem1": ["x_e", "y_e", "theta_e", "e_v", "e_w", "s1", "s2", "gamma1", "gamma2", "v_r"],
     "reaching_smc": ["s1", "delta1", "s2", "delta2"],
+    "theorem1_corrected": ["s1", "s2", "e_v", "e_w", "gamma1", "gamma2", "delta1", "delta2"],
+    **{f"adaptive_{law}": ["s1", "s2", "gamma1", "gamma2", "delta1", "delta2"]
+       for law in ("paper", "sigma", "e_modification", "dead_zone", "projection")},
     "sampled_data": ["sample_period", "gamma1", "gamma2"],
 }
 
@@ -72,25 +75,93 @@ def _point(point: dict, claim: str) -> str:
     return ", ".join(f"{k}={point[k]:.4g}" for k in keys if k in point)
 
 
+def _hypotheses_text(r: dict) -> str:
+    found = r.get("hypotheses") or []
+    if not found:
+        return ""
+    kept = all(h["holds"] for h in found)
+    where = "counterexample" if r["verdict"] == "FAIL" else "worst point"
+    return (f"hypotheses at the {where} ({'all hold' if kept else 'NOT all hold'}): "
+            + "; ".join(h["hypothesis"] + ("" if h["holds"] else " (violated)") for h in found))
+
+
+def _certificate_text(r: dict) -> str:
+    certificate = r.get("certificate")
+    if certificate:
+        return (f"PROVED by interval branch and bound: {certificate['boxes']} boxes, depth "
+                f"{certificate['depth']}, tolerance {certificate['tolerance']:g}")
+    attempts = r.get("certificate_attempt")
+    if attempts:
+        parts = [f"{label}: {a['status']} after {a['boxes']} boxes (depth {a['depth']}), "
+                 f"{a['open_boxes']} open"
+                 + (f", largest open bound {a['largest_open_bound']:.3g}"
+                    if "largest_open_bound" in a else "")
+                 for label, a in attempts.items()]
+        return "not certified (" + "; ".join(parts) + ")"
+    if "interval_value" in r:
+        low, high = r["interval_value"]
+        return (f"counterexample in interval arithmetic: [{low:.6g}, {high:.6g}]"
+                f"{' > tol, certified' if r.get('counterexample_certified') else ''}")
+    return ""
+
+
+def _theorem_text(r: dict) -> list[str]:
+    lines = []
+    surface = r.get("on_surface")
+    if surface:
+        lines.append(f"on s = 0 V2' = 0 and V' = V1' = -k1 x_e^2 - (k3/k2) v_r sin^2 theta_e + "
+                     f"x_e e_v + sin(theta_e) e_w/k2 = {surface['kinematic_rate_by_hand']:.6g} by "
+                     f"hand (residual {surface['identity_residual']:.2g}), with the integral "
+                     f"state z = ({surface['integral_state'][0]:.3g}, "
+                     f"{surface['integral_state'][1]:.3g}) != 0")
+    heavy = r.get("true_plant_search")
+    if heavy:
+        lumped = heavy["lumped_delta"]
+        lines.append(f"with the true m, I x {heavy['true_over_nominal']['mass']:g} V' reaches "
+                     f"{heavy['worst_value']:.4g}, but there the lumped delta = "
+                     f"({lumped[0]:.3g}, {lumped[1]:.3g}) "
+                     f"{'satisfies' if heavy['hypothesis']['holds'] else 'breaks'} "
+                     f"|delta_i| <= Gamma*_i = {heavy['hypothesis']['gamma_star'][0]:g}")
+    bound = r.get("ultimate_bound")
+    if bound:
+        lines.append(f"constants: c = {bound['c']:.4g}, alpha = {bound['alpha']:.4g}, d = "
+                     f"{bound['d']:.4g}; ultimate bound W <= {bound['W_bound']:.4g}: |s| <= "
+                     f"{bound['s_bound']:.4g}, |z| <= {bound['z_bound']:.4g}, |e_c| <= "
+                     f"{bound['e_c_bound']:.4g}")
+    for name, run in (r.get("simulation") or {}).items():
+        if "largest_W_minus_bound" in run:
+            lines.append(f"{name} run: conditions hold from t = {run['condition_met_at']:.3g} s; "
+                         f"max W(t) - bound(t) = {run['largest_W_minus_bound']:.3g} "
+                         f"({'bound holds' if run['bound_holds'] else 'bound VIOLATED'}); "
+                         f"tail max W = {run['tail_max_W']:.3g}")
+        elif "tail_max_tracking_error" in run:
+            lines.append(f"{name} run: tail max error {run['tail_max_tracking_error']:.2g}, max "
+                         f"|s| {run['tail_max_abs_s']:.2g}, Gamma_hat_1 "
+                         f"{run['gamma_at_half'][0]:.4g} at T/2 -> {run['gamma_at_end'][0]:.4g} "
+                         f"at T, Gamma_hat_2 {run['gamma_at_half'][1]:.4g} -> "
+                         f"{run['gamma_at_end'][1]:.4g}")
+    return lines
+
+
 def to_text(results: list[dict]) -> str:
     lines = []
     for r in results:
-        lines.append(f"{r['claim']:<18} {r['verdict']:<4}  {r['statement']}")
-        lines.append(f"{'':<24}worst {r['worst_value']:.6g} at {_point(r['worst_point'], r['claim'])}")
-        lines.append(f"{'':<24}{r['evidence']}")
+        lines.append(f"{r['claim']:<18} {r['verdict']:<6}  {r['statement']}")
+        lines.append(f"{'':<26}worst {r['worst_value']:.6g} at {_point(r['worst_point'], r['claim'])}")
+        lines.append(f"{'':<26}{r['evidence']}")
+        for extra in (_hypotheses_text(r), _certificate_text(r), *_theorem_text(r)):
+            if extra:
+                lines.append(f"{'':<26}{extra}")
         held = r.get("holds_under")
         if held:
-            lines.append(f"{'':<24}holds under: {held['condition']}")
+            lines.append(f"{'':<26}holds under: {held['condition']}")
             if "verdict" in held:
                 over = (f"over {held['n_samples']} samples" if held["n_samples"]
                         else "(spectral radius at 0.99 x the limit)")
-                lines.append(f"{'':<24}  re-checked there: {held['verdict']}, worst "
+                lines.append(f"{'':<26}  re-checked there: {held['verdict']}, worst "
                              f"{held['worst_value']:.6g} {over}")
-            surface = held.get("on_surface_s_zero")
-            if surface:
-                lines.append(f"{'':<24}  on s = 0, Gamma* = {surface['gamma_star'][0]:g}: V' = "
-                             f"{surface['worst_value']:.6g} at "
-                             f"{_point(surface['worst_point'], 'theorem1')}")
+            for name, run in held.get("simulation", {}).items():
+                lines.extend(f"{'':<26}  {line}" for line in _theorem_text({"simulation": {name: run}}))
     return "\n".join(lines)
 
 
@@ -103,20 +174,16 @@ def _evidence_cell(r: dict) -> str:
                 f"{_point(r['worst_point'], r['claim'])}; re-evaluated {r['reevaluated_value']:.4g}")
         if "identity_residual" in r:
             text += f"; identity residual {r['identity_residual']:.2g}"
+    for extra in (_hypotheses_text(r), _certificate_text(r), *_theorem_text(r)):
+        if extra:
+            text += f"; {extra}"
     held = r.get("holds_under")
     if held:
         text += f". **Holds under:** {held['condition']}"
         if "verdict" in held:
             text += f" (re-checked: {held['verdict']}, worst {held['worst_value']:.3g})"
-        surface = held.get("on_surface_s_zero")
-        if surface:
-            text += (f"; on s = 0 with Gamma* = {surface['gamma_star'][0]:g}, V' still reaches "
-                     f"{surface['worst_value']:.4g} at {_point(surface['worst_point'], 'theorem1')} "
-                     f"(re-evaluated {surface['reevaluated_value']:.4g})")
-        for name, run in held.get("simulation", {}).items():
-            text += (f"; {name} run: tail max error {run['tail_max_tracking_error']:.2g}, "
-                     f"max abs s {run['tail_max_abs_s']:.2g}, Gamma_hat "
-                     f"{run['gamma_at_half'][0]:.4g} at T/2 -> {run['gamma_at_end'][0]:.4g} at T")
+        for line in _theorem_text({"simulation": held.get("simulation", {})}):
+            text += f"; {line}"
     return text.replace("|", "\\|")
 
 

@@ -94,3 +94,93 @@ def test_stability_claims_reaching_fails_when_disturbance_exceeds_switching_gain
     epsilon = weak.sliding.epsilon
     assert result["worst_value"] == pytest.approx((0.5 - 0.3) * 10 * epsilon, rel=1e-6)
     assert result["holds_under"]["delta_bound"] == pytest.approx(0.3, rel=1e-2)
+
+
+def kinematic_rate_by_hand(config, point):
+    """V1' along (6) with v = v_c - e_v, w = w_c - e_w, written out by hand:
+    x_e (-k1 x_e + e_v) + sin(theta_e) (-k3 v_r sin(theta_e) + e_w) / k2 (the y_e terms cancel)."""
+    k = config.kinematic
+    return (point["x_e"] * (-k.k1 * point["x_e"] + point["e_v"])
+            + math.sin(point["theta_e"]) * (-k.k3 * point["v_r"] * math.sin(point["theta_e"])
+                                            + point["e_w"]) / k.k2)
+
+
+def test_stability_claims_theorem1_fails_on_the_surface_within_its_hypothesis(config):
+    result, = claims.check_claims(config, FAST, ["theorem1"])
+    assert result["verdict"] == "FAIL"
+    assert result["worst_objective"] == "V_rate_on_surface"
+    point = result["worst_point"]
+    assert point["s1"] == 0 and point["s2"] == 0
+    bound = config.scenario.disturbance_amplitude
+    assert abs(point["delta1"]) <= bound and abs(point["delta2"]) <= bound
+    assert all(h["holds"] for h in result["hypotheses"])
+    # On s = 0, V2' = -Gamma* s sat(s) - s delta = 0, so V' = V1'; its largest
+    # value over the box: x_e = -e_v/(2 k1) with |e_v| = 0.5, theta_e = pi/2, v_r = 0,
+    # e_w = 0.5: 0.0625 + 0.1 = 0.1625.
+    assert result["worst_value"] == pytest.approx(kinematic_rate_by_hand(config, point), abs=1e-9)
+    assert result["worst_value"] == pytest.approx(0.0625 + 0.5 / config.kinematic.k2, rel=1e-6)
+    assert result["reevaluated_value"] == pytest.approx(result["worst_value"], rel=1e-6)
+    low, high = result["interval_value"]
+    assert result["tolerance"] < low <= result["worst_value"] <= high
+    # The larger V' with the heavier true robot lies outside |delta_i| <= Gamma*_i.
+    heavy = result["true_plant_search"]
+    assert heavy["worst_value"] > result["worst_value"]
+    assert not heavy["hypothesis"]["holds"]
+    assert max(abs(d) for d in heavy["lumped_delta"]) > bound
+
+
+def test_stability_claims_counterexamples_satisfy_their_hypotheses(config):
+    results = claims.check_claims(config, FAST, ["eq36_vr_negative", "eq40", "adaptive_paper"])
+    for result in results:
+        assert result["verdict"] == "FAIL", result["claim"]
+        assert result["hypotheses"], result["claim"]
+        assert all(h["holds"] for h in result["hypotheses"]), result["claim"]
+        assert result["counterexample_certified"], result["claim"]
+
+
+def test_stability_claims_paper_law_has_no_bounding_radius(config):
+    """w_1 = s_1^2/2 + (Gamma_hat_1 - G)^2/(2 rho): for law (30) w_1' =
+    -G s sat(s) - s delta, which inside the layer peaks at G eps/16 with
+    G = 2 dbar, |delta| = dbar, s = eps/4: positive even at the top of the Gamma_hat box."""
+    result, = claims.check_claims(config, FAST, ["adaptive_paper"])
+    epsilon = config.sliding.epsilon
+    gamma = 2 * config.scenario.disturbance_amplitude
+    assert result["worst_value"] == pytest.approx(gamma * epsilon / 16, rel=1e-6)
+
+
+def test_stability_claims_corrected_theorem_holds_and_bounds_the_runs(config):
+    result, = claims.check_claims(config, FAST, ["theorem1_corrected"])
+    assert result["verdict"] in ("PASS", "PROVED")
+    assert result["worst_value"] <= result["tolerance"]
+    constants = result["ultimate_bound"]
+    # By hand, paper preset: G = 2 x 0.5, S = 10 eps = 0.5, a = G/(2S) = 1,
+    # c = a beta = 5, alpha = min(a, beta) = 1, d = 2 G eps / (16 (1 - eps/(2S))).
+    epsilon = config.sliding.epsilon
+    assert constants["c"] == pytest.approx(5.0)
+    assert constants["alpha"] == pytest.approx(1.0)
+    assert constants["d"] == pytest.approx(2 * 1.0 * epsilon / (16 * (1 - epsilon / 1.0)))
+    for name, run in result["simulation"].items():
+        assert run["condition_met_at"] is not None, name
+        assert run["bound_holds"], name
+        assert run["tail_max_W"] <= constants["W_bound"], name
+
+
+def test_stability_claims_corrected_theorem_fails_without_the_margin(config):
+    """With |delta_i| up to G_i (no margin) outside the layer s' = 0 is possible,
+    so W' <= -alpha W + d must fail: the check is able to say so."""
+    from wmr_asmc.stability import corrected
+    checker = claims._Checker(config, FAST)
+    constants = corrected.ultimate_bound(config)
+    objective = corrected._objective(checker, constants)
+    gamma = constants["gamma_low"]
+    objective.box = objective.box.with_ranges(delta1=(-gamma[0], gamma[0]),
+                                              delta2=(-gamma[1], gamma[1]))
+    assert checker.worst(objective).value > FAST.tolerance
+
+
+@pytest.mark.parametrize("law", ["sigma", "e_modification", "dead_zone", "projection"])
+def test_stability_claims_modified_laws_pass_their_claims(config, law):
+    result, = claims.check_claims(config.with_values(adaptive={"law": law}), FAST,
+                                  [f"adaptive_{law}"])
+    assert result["verdict"] in ("PASS", "PROVED"), result["worst_value"]
+    assert all(h["holds"] for h in result["hypotheses"])

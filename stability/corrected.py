@@ -1,0 +1,274 @@
+"""The corrected Theorem 1: a Lyapunov function of the velocity loop with the
+integral state, explicit conditions and an explicit ultimate bound.
+
+Along the closed loop of the model (nominal m, I, lumped uncertainty delta of
+(25), unsaturated actuator) the law (28)-(31) gives, exactly,
+
+    s' = -Gamma_hat o sat(s, eps) - delta,      z' = e_c = s - beta z,
+
+whatever the kinematic state (a test re-derives this).  Take
+
+    W = s's / 2 + (c/2) z'z.
+
+Conditions, per channel i: (C1) |delta_i| <= dbar_i; (C2) Gamma_hat_i >=
+Gamma_i = 2 dbar_i (law (30) never lowers Gamma_hat, so once reached C2 holds
+for ever); (C3) |s_i| <= S.  Then, with a = min_i Gamma_i / (2 S), c = a beta,
+
+    W' <= -alpha W + d,   alpha = min(a, beta),
+    d = sum_i Gamma_i eps / (16 (1 - eps / (2 S))),
+
+so W ultimately <= d / alpha: |s| <= sqrt(2 d / alpha), |z| <= sqrt(2 d / (c
+alpha)) and |e_c| <= |s| + beta |z|.  Derivation: outside the layer
+s_i s_i' <= -(Gamma_i - dbar_i)|s_i| <= -a s_i^2 (C3); inside it
+s_i s_i' <= -(Gamma_i/eps) s_i^2 + dbar_i |s_i| <= -a s_i^2 + d_i (completing
+the square); c z's <= (c beta/2) z'z + (a/2) s's.
+
+The check maximises W' + alpha W - d along the model's own closed loop over the
+box of (C1)-(C3); W' is differentiated through the model like every claim.
+"""
+
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+import numpy as np
+
+from wmr_asmc.model.names import ADAPTIVE_LAWS
+
+from .claims import Objective, base_box, disturbance_bound, gamma_top, outside_layer
+
+__all__ = ["ultimate_bound", "check_theorem1_corrected", "law_radius", "CHECKS", "CLAIMS",
+           "LAW_CLAIMS"]
+
+#: One claim per adaptive law of :data:`model.names.ADAPTIVE_LAWS`.
+LAW_CLAIMS = {law: f"adaptive_{law}" for law in ADAPTIVE_LAWS}
+CLAIMS = ["theorem1_corrected"] + list(LAW_CLAIMS.values())
+
+
+def ultimate_bound(config) -> dict:
+    """The constants of the corrected theorem for ``config``."""
+    epsilon, beta = config.sliding.epsilon, config.sliding.beta
+    bound = disturbance_bound(config)
+    gamma = [2 * b for b in bound]
+    limit = 10 * epsilon
+    a = min(g / (2 * limit) for g in gamma)
+    c = a * beta
+    alpha = min(a, beta)
+    d = sum(g * epsilon / (16 * (1 - epsilon / (2 * limit))) for g in gamma)
+    level = d / alpha if alpha > 0 else math.inf
+    return {"delta_bound": list(bound), "gamma_low": gamma, "s_limit": limit,
+            "a": a, "c": c, "alpha": alpha, "d": d, "W_bound": level,
+            "s_bound": math.sqrt(2 * level), "z_bound": math.sqrt(2 * level / c),
+            "e_c_bound": math.sqrt(2 * level) + beta * math.sqrt(2 * level / c)}
+
+
+def _objective(checker, constants) -> Objective:
+    config = checker.config
+    model = checker.model("asmc")
+    integral = model.state[10:12]
+    w = ca.dot(model.surface, model.surface) / 2 + constants["c"] / 2 * ca.dot(integral, integral)
+    value = model.rate(w) + constants["alpha"] * model.at_point(w) - constants["d"]
+    top = gamma_top(config)
+    gamma, dbar, limit = constants["gamma_low"], constants["delta_bound"], constants["s_limit"]
+    box = base_box(config).with_ranges(
+        s1=(-limit, limit), s2=(-limit, limit),
+        gamma1=(gamma[0], max(top[0], gamma[0])), gamma2=(gamma[1], max(top[1], gamma[1])),
+        delta1=(-dbar[0], dbar[0]), delta2=(-dbar[1], dbar[1]))
+    return Objective("W_rate_plus_alpha_W_minus_d", model.function("corrected", value), box,
+                     tuple(gamma), "theorem1_corrected")
+
+
+def _hypotheses(constants):
+    def hypotheses(point):
+        gamma, dbar, limit = constants["gamma_low"], constants["delta_bound"], constants["s_limit"]
+        return [
+            {"hypothesis": "(C1) |delta_i| <= dbar_i (nominal m, I: delta is the lumped "
+                           "uncertainty)", "value": [point["delta1"], point["delta2"]],
+             "holds": all(abs(point[f"delta{i + 1}"]) <= dbar[i] + 1e-12 for i in range(2))},
+            {"hypothesis": "(C2) Gamma_hat_i >= 2 dbar_i", "value": [point["gamma1"], point["gamma2"]],
+             "holds": all(point[f"gamma{i + 1}"] >= gamma[i] - 1e-12 for i in range(2))},
+            {"hypothesis": "(C3) |s_i| <= S", "value": [point["s1"], point["s2"]],
+             "holds": all(abs(point[f"s{i + 1}"]) <= limit + 1e-12 for i in range(2))}]
+    return hypotheses
+
+
+def compare_with_run(run, constants, beta) -> dict:
+    """W(t) of a run against the bound from the time t* after which C2 and C3 hold:
+    W(t) <= W(t*) e^(-alpha (t - t*)) + (d/alpha)(1 - e^(-alpha (t - t*)))."""
+    table = run.table
+    s = np.vstack([table["s1"], table["s2"]])
+    z = (s - np.vstack([table["e_v"], table["e_w"]])) / beta
+    w = 0.5 * np.sum(s * s, axis=0) + constants["c"] / 2 * np.sum(z * z, axis=0)
+    gamma = np.vstack([table["gamma1"], table["gamma2"]])
+    met = (np.all(gamma >= np.array(constants["gamma_low"])[:, None], axis=0)
+           & np.all(np.abs(s) <= constants["s_limit"], axis=0))
+    # From the first sample after which C2 and C3 hold to the end of the run.
+    held_to_end = np.flip(np.logical_and.accumulate(np.flip(met)))
+    if not held_to_end.any():
+        return {"condition_met_at": None}
+    first = int(np.argmax(held_to_end))
+    t = table["t"][first:] - table["t"][first]
+    alpha, level = constants["alpha"], constants["W_bound"]
+    bound = w[first] * np.exp(-alpha * t) + level * (1 - np.exp(-alpha * t))
+    excess = w[first:] - bound
+    count = len(w)
+    return {"condition_met_at": float(table["t"][first]),
+            "largest_W_minus_bound": float(np.max(excess)),
+            "bound_holds": bool(np.max(excess) <= 1e-12),
+            "tail_max_W": float(np.max(w[3 * count // 4:])), "W_bound": level}
+
+
+def check_theorem1_corrected(checker) -> dict:
+    config = checker.config
+    constants = ultimate_bound(config)
+    result = checker.result(
+        "theorem1_corrected",
+        "W = s's/2 + (c/2) z'z (z the integral of e_c): W' <= -alpha W + d along the complete "
+        "closed loop under (C1) |delta_i| <= dbar_i, (C2) Gamma_hat_i >= 2 dbar_i, "
+        "(C3) |s_i| <= S; so W ultimately <= d/alpha",
+        [_objective(checker, constants)],
+        {"constants": constants,
+         "plant": "nominal m, I; delta free in the box (lumped uncertainty (25))"},
+        _hypotheses(constants))
+    result["ultimate_bound"] = constants
+    result["simulation"] = {
+        trajectory: compare_with_run(checker.simulation(trajectory, payload=False), constants,
+                                     config.sliding.beta)
+        for trajectory in ("line", "eight")}
+    return result
+
+
+# -- the adaptive laws -----------------------------------------------------------
+#
+# Per channel i the velocity loop is s_i' = -Gamma_hat_i sat(s_i) - delta_i,
+# independent of the other channel and of the kinematics, so each channel has
+# its own function w_i = s_i^2/2 + (Gamma_hat_i - G_i)^2 / (2 rho_i), G_i = 2 dbar_i.
+# For (30) w_i' = -G_i s_i sat(s_i) - s_i delta_i: inside the layer this is
+# positive for some s_i whatever Gamma_hat_i, so nothing stops Gamma_hat_i
+# from growing.  Each modification adds a term that makes w_i' <= 0 once
+# Gamma_hat_i is far enough from G_i (a radius R), or stops the growth where
+# w_i' can be positive; that bounds Gamma_hat_i.
+
+
+def law_radius(config, law: str) -> dict:
+    """The region of each law's claim, with its explicit constants (per channel)."""
+    a = config.adaptive
+    epsilon = config.sliding.epsilon
+    gamma = [2 * b for b in disturbance_bound(config)]
+    top = gamma_top(config)
+    if law == "sigma":
+        # sigma R (G + R) >= max of the layer term G eps / 16
+        radius = [(-g + math.sqrt(g * g + g * epsilon / (4 * a.sigma))) / 2 if a.sigma > 0
+                  else math.inf for g in gamma]
+        return {"gamma_star": gamma, "radius": radius,
+                "statement": "w_i' <= 0 wherever Gamma_hat_i >= G_i + R_i, "
+                             "R_i = (-G_i + sqrt(G_i^2 + G_i eps/(4 sigma)))/2"}
+    if law == "e_modification":
+        # sigma_e |s| R (G + R) >= (G/2) |s|
+        radius = [(-g + math.sqrt(g * g + 2 * g / a.e_modification)) / 2
+                  if a.e_modification > 0 else math.inf for g in gamma]
+        return {"gamma_star": gamma, "radius": radius,
+                "statement": "w_i' <= 0 wherever Gamma_hat_i >= G_i + R_i, "
+                             "R_i = (-G_i + sqrt(G_i^2 + 2 G_i/sigma_e))/2"}
+    if law == "dead_zone":
+        return {"gamma_star": gamma, "dead_zone": a.dead_zone,
+                "condition": f"dead_zone >= eps/2 = {epsilon / 2:g}",
+                "condition_holds": a.dead_zone >= epsilon / 2,
+                "statement": "w_i' <= 0 wherever |s_i| >= dead_zone (where Gamma_hat_i adapts), "
+                             "and Gamma_hat_i' = 0 where |s_i| < dead_zone"}
+    if law == "projection":
+        return {"gamma_star": gamma, "projection_bound": a.projection_bound,
+                "statement": "Gamma_hat_i' <= 0 wherever Gamma_hat_i >= projection_bound"}
+    return {"gamma_star": gamma, "radius": [t - g for t, g in zip(top, gamma)],
+            "statement": "w_i' <= 0 wherever Gamma_hat_i >= G_i + R_i for the largest R_i "
+                         "of the box (Gamma_hat_i at its top)"}
+
+
+def _law_objectives(checker, law: str, region: dict) -> list[Objective]:
+    config = checker.config
+    model = checker.model("asmc")
+    gamma, top = region["gamma_star"], gamma_top(config)
+    dbar = disturbance_bound(config)
+    rho = config.adaptive.rho
+    epsilon = config.sliding.epsilon
+    base = base_box(config)
+    objectives = []
+    for i in range(2):
+        name = f"gamma{i + 1}"
+        gamma_hat = model.state[12 + i]
+        w = model.surface[i]**2 / 2 + (gamma_hat - model.gamma_star[i])**2 / (2 * rho[i])
+        channel = {f"delta{i + 1}": (-dbar[i], dbar[i])}
+        if law == "projection":
+            bound = region["projection_bound"]
+            value = model.at_point(model.field[12 + i])
+            box = base.with_ranges(**{name: (bound, max(top[i], bound))}, **channel)
+            label = f"gamma{i + 1}_rate_at_bound"
+        elif law == "dead_zone":
+            width = region["dead_zone"]
+            value = model.rate(w)
+            limit = 10 * epsilon
+            # Strictly outside: at |s_i| = dead_zone the law does not adapt.
+            edge = min(width * (1 + 1e-9), limit)
+            box = base.with_ranges(**{f"s{i + 1}": outside_layer(limit, edge), **channel})
+            label = f"w{i + 1}_rate_outside_dead_zone"
+        else:
+            low = gamma[i] + region["radius"][i]
+            value = model.rate(w)
+            box = base.with_ranges(**{name: (min(low, top[i]), top[i])}, **channel)
+            label = f"w{i + 1}_rate_far_from_G"
+        kind = "adaptive_rate" if law == "projection" else "adaptive"
+        objectives.append(Objective(label, model.function(f"{law}_{i + 1}", value), box,
+                                    tuple(gamma), f"{kind}_{i + 1}"))
+    if law == "dead_zone":
+        for i in range(2):
+            width = region["dead_zone"]
+            value = model.at_point(model.field[12 + i])
+            inside = (-width * (1 - 1e-9), width * (1 - 1e-9))
+            objectives.append(Objective(
+                f"gamma{i + 1}_rate_in_dead_zone", model.function(f"dead_zone_rate_{i + 1}", value),
+                base.with_ranges(**{f"s{i + 1}": inside}), tuple(gamma), f"adaptive_rate_{i + 1}"))
+    return objectives
+
+
+def _law_hypotheses(config, law, region):
+    dbar = disturbance_bound(config)
+
+    def hypotheses(point):
+        found = [{"hypothesis": "|delta_i| <= dbar_i = G_i/2 in the channel checked (nominal m, I)",
+                  "value": [point["delta1"], point["delta2"]],
+                  "holds": any(abs(point[f"delta{i + 1}"]) <= dbar[i] + 1e-12 for i in range(2))},
+                 {"hypothesis": f"adaptive.law = {law}", "holds": config.adaptive.law == law}]
+        if law == "dead_zone":
+            found.append({"hypothesis": region["condition"], "holds": region["condition_holds"]})
+        return found
+    return hypotheses
+
+
+def check_law(checker_for, law: str):
+    def check(checker) -> dict:
+        law_checker = checker_for(checker, law)
+        config = law_checker.config
+        region = law_radius(config, law)
+        result = law_checker.result(
+            LAW_CLAIMS[law], f"adaptive law {law!r}: " + region["statement"],
+            _law_objectives(law_checker, law, region),
+            {"law": law, "constants": region,
+             "plant": "nominal m, I; per channel |delta_i| <= dbar_i, G_i = 2 dbar_i"},
+            _law_hypotheses(config, law, region))
+        result["law_region"] = region
+        return result
+    return check
+
+
+def _checker_for(checker, law):
+    """A checker of the same settings on the configuration with ``law`` selected."""
+    key = ("law", law)
+    if key not in checker.models:
+        checker.models[key] = type(checker)(
+            checker.config.with_values(adaptive={"law": law}), checker.settings)
+    return checker.models[key]
+
+
+CHECKS = {"theorem1_corrected": check_theorem1_corrected,
+          **{claim: check_law(_checker_for, law) for law, claim in LAW_CLAIMS.items()}}
