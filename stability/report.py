@@ -36,6 +36,10 @@ def run_check(config: Config, settings: claims.Settings | None = None,
         if config.scenario.controller == "asmc" and not all(b > 0 for b in config.adaptive.gamma_max):
             settled = settled_gain(config)
         results.append(sampled_data.check_sampled_data(config, settled))
+    for result in results:
+        # A linear spectral-radius check: no box to prove over.
+        result.setdefault("certificate", None)
+        result.setdefault("hypotheses", [])
     return results
 
 

@@ -180,9 +180,13 @@ def injected_rows(row, parameters):
     one sample and an in-range sample whose outputs overflow float."""
     base = np.concatenate([row, parameters]).astype(np.float32)
     bounds = [bound for name in limits.INPUT_NAMES for bound in limits.INPUT_LIMITS[name]]
-    assert len(bounds) == len(base) == 40
+    assert len(bounds) == len(base) == 16 + len(names.CONTROLLER_PARAMETERS)
+    # The hand-written step knows the paper's law and its 24 parameters; the
+    # adaptive-law parameters after them are the typed guard's alone
+    # (tests/test_hardening_c_api.py compares that guard with the Python one).
+    known = 16 + names.CONTROLLER_PARAMETERS.index("sample_period") + 1
     cases = []
-    for index, (low, high, _) in enumerate(bounds):
+    for index, (low, high, _) in enumerate(bounds[:known]):
         values = [np.nan, -np.nan, np.inf, -np.inf, high, low, -0.0, 0.0,
                   np.nextafter(np.float32(high), np.float32(np.inf)),
                   np.nextafter(np.float32(low), np.float32(-np.inf)),
