@@ -109,3 +109,48 @@ def test_model_controller_law_matches_numpy_transcription(numpy_baseline, kind, 
         assert saturated_points > 30, "the comparison must exercise the voltage limit"
     else:
         assert saturated_points == 0
+
+
+@pytest.mark.parametrize("law", ["paper", "sigma", "e_modification", "dead_zone", "projection"])
+def test_model_controller_adaptive_laws_match_their_formulas(law):
+    """Gamma_hat' of each adaptive law, written out here from the law's own s:
+    r = rho s sat(s); sigma: r - rho sigma G; e-modification: r - rho sigma_e |s| G;
+    dead zone: r if |s| > d0 else 0; projection: r clip((Gp - G)/(0.1 Gp), 0, 1)."""
+    cfg = config.scenario("eight", "asmc").with_values(adaptive={"law": law})
+    a, epsilon = cfg.adaptive, cfg.sliding.epsilon
+    rho = np.array(a.rho)
+    law_function = functions.control_law_function("asmc")
+    checked = 0
+    for plant_state, reference, state in _law_points(300, seed=11):
+        # Gamma_hat across the projection's layer, s on both sides of the dead zone.
+        state = state.copy()
+        state[2:4] = np.random.default_rng(checked).uniform(0, 1.2 * a.projection_bound, 2)
+        outputs = dict(zip(functions.LAW_OUTPUTS, law_function(
+            plant_state[:3], plant_state[3:], reference, state, cfg.controller_vector())))
+        s = np.asarray(outputs["surface"]).ravel()
+        gamma = state[2:4]
+        r = rho * s * np.clip(s / epsilon, -1, 1)
+        expected = {"paper": r, "sigma": r - rho * a.sigma * gamma,
+                    "e_modification": r - rho * a.e_modification * np.abs(s) * gamma,
+                    "dead_zone": np.where(np.abs(s) > a.dead_zone, r, 0.0),
+                    "projection": r * np.clip((a.projection_bound - gamma)
+                                              / (0.1 * a.projection_bound), 0, 1)}[law]
+        got = np.asarray(outputs["state_rate"]).ravel()[2:4]
+        assert np.allclose(got, expected, rtol=1e-12, atol=1e-12), (law, got, expected)
+        checked += 1
+    assert checked == 300
+
+
+def test_model_controller_sampled_projection_holds_the_bound():
+    """One firmware step from just below the bound with a large s ends on the bound."""
+    cfg = config.scenario("eight", "asmc").with_values(adaptive={"law": "projection"},
+                                                       sim={"control_rate": 100.0})
+    bound = cfg.adaptive.projection_bound
+    parameters = ca.DM(cfg.controller_vector())
+    state = ca.DM([0.0, 0.0, 0.99 * bound, 0.0])
+    rate = ca.DM([0.0, 0.0, 1e4, 0.0])
+    after = np.asarray(controller.sampled_update(state, rate, parameters)).ravel()
+    assert after[2] == bound
+    paper = cfg.with_values(adaptive={"law": "paper"})
+    after = np.asarray(controller.sampled_update(state, rate, ca.DM(paper.controller_vector()))).ravel()
+    assert after[2] > bound
