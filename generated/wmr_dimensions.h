@@ -68,7 +68,7 @@ enum wmr_controller_state_index {
 };
 
 /* model.names.CONTROLLER_PARAMETERS: controller parameters (units: model/names.py) */
-#define WMR_NP_CONTROLLER 29
+#define WMR_NP_CONTROLLER 28
 enum wmr_controller_parameter_index {
     WMR_CONTROLLER_PARAMETER_MASS = 0, /* nominal m [kg] */
     WMR_CONTROLLER_PARAMETER_INERTIA = 1, /* nominal I [kg m^2] */
@@ -94,11 +94,10 @@ enum wmr_controller_parameter_index {
     WMR_CONTROLLER_PARAMETER_INTEGRAL_LIMIT_2 = 21, /* bound on |integral_w| [rad]; 0 = unbounded (paper) */
     WMR_CONTROLLER_PARAMETER_ANTI_WINDUP = 22, /* 1 = freeze integral and gamma while V saturates */
     WMR_CONTROLLER_PARAMETER_SAMPLE_PERIOD = 23, /* controller period T_s [s] (sampled step only) */
-    WMR_CONTROLLER_PARAMETER_ADAPTIVE_LAW = 24, /* code of the adaptive law (30): index in ADAPTIVE_LAWS */
-    WMR_CONTROLLER_PARAMETER_SIGMA = 25, /* sigma-modification leakage sigma [1/s^2 per m/s^2] */
-    WMR_CONTROLLER_PARAMETER_E_MODIFICATION = 26, /* e-modification leakage sigma_e [1/(m/s)] */
-    WMR_CONTROLLER_PARAMETER_DEAD_ZONE = 27, /* no adaptation while |s_i| <= dead_zone [m/s, rad/s] */
-    WMR_CONTROLLER_PARAMETER_PROJECTION_BOUND = 28, /* projection keeps Gamma_hat_i <= bound [m/s^2, rad/s^2] */
+    WMR_CONTROLLER_PARAMETER_SIGMA = 24, /* sigma-modification leakage; 0 = none (paper) */
+    WMR_CONTROLLER_PARAMETER_E_MODIFICATION = 25, /* e-modification leakage [1/(m/s)]; 0 = none (paper) */
+    WMR_CONTROLLER_PARAMETER_DEAD_ZONE = 26, /* no adaptation while |s_i| <= dead_zone [m/s, rad/s]; 0 = none */
+    WMR_CONTROLLER_PARAMETER_PROJECTION_BOUND = 27, /* projection keeps Gamma_hat_i <= bound; 0 = none (paper) */
 };
 
 /* model.names.PLANT_PARAMETERS: plant parameters (units: model/names.py) */

@@ -12,10 +12,12 @@ gives the paper's law exactly:
   output it cannot change;
 * ``gamma_max_i``: Gamma_hat_i is held at or below the bound (law (30) alone
   only ever increases it, so a persistent disturbance grows it without end);
+  ``projection_bound`` does the same for the ``projection`` law;
 * ``integral_limit_i``: |integral of e_c| held at or below the bound.
 
-The adaptive law (30) is one of :data:`model.names.ADAPTIVE_LAWS`, chosen by
-the ``adaptive_law`` code (:func:`adaptive_rate`); code 0 is the paper's.
+The adaptive law (30) takes the robust modifications of
+:data:`model.names.ADAPTIVE_LAWS` by parameters that are 0 for the paper's law
+(:func:`adaptive_rate`).
 """
 
 from __future__ import annotations
@@ -26,13 +28,9 @@ from . import motor, names, robot, tracking
 from .symbols import unpack
 
 __all__ = ["kinematic_velocity", "kinematic_velocity_rate", "saturation", "control_law",
-           "adaptive_rate", "CONTROLLERS", "PROJECTION_LAYER"]
+           "adaptive_rate", "CONTROLLERS"]
 
 CONTROLLERS = ("smc", "asmc")
-
-#: Relative width of the projection's layer: below (1 - layer) x bound the
-#: projection is the paper's law, above the bound it stops all growth.
-PROJECTION_LAYER = 0.1
 
 
 def saturation(surface, epsilon):
@@ -69,42 +67,31 @@ def kinematic_velocity_rate(error, velocity, reference_velocity, reference_accel
 
 
 def adaptive_rate(surface, switching, gamma, p) -> ca.SX:
-    """Gamma_hat' (2) of the selected adaptive law.
+    """Gamma_hat' (2) of the adaptive law before any bound: (30) and its
+    robust modifications, each switched on by its parameter (0 = off, so all
+    zero is (30) exactly).  With r_i = rho_i s_i sat(s_i, eps):
 
-    With r_i = rho_i s_i sat(s_i, eps), the paper's (30):
-
-    * ``paper`` (0): r_i;
-    * ``sigma`` (1): r_i - rho_i sigma Gamma_hat_i (sigma-modification: a leak
+    * ``sigma`` > 0: - rho_i sigma Gamma_hat_i (sigma-modification: a leak
       towards 0 gives Gamma_hat an equilibrium under a persistent disturbance);
-    * ``e_modification`` (2): r_i - rho_i sigma_e |s_i| Gamma_hat_i (the leak
-      scaled by |s_i|, so it vanishes with the error);
-    * ``dead_zone`` (3): r_i while |s_i| > dead_zone, else 0;
-    * ``projection`` (4): r_i times a factor falling linearly from 1 at
-      (1 - PROJECTION_LAYER) bound to 0 at the bound (a smooth projection onto
-      Gamma_hat_i <= projection_bound; r_i >= 0, so only growth is stopped).
+    * ``e_modification`` > 0: - rho_i sigma_e |s_i| Gamma_hat_i (the leak scaled
+      by |s_i|; Gamma_hat_i' < 0 whenever Gamma_hat_i > 1/sigma_e);
+    * ``dead_zone`` > 0: r_i only while |s_i| > dead_zone.
 
-    The code is compared by ranges, so a non-integer code selects a law too.
+    The projection (``projection_bound`` > 0: no growth at or above the bound)
+    is applied with ``gamma_max`` in :func:`control_law`.  One formula, no
+    choice per law: the generated step pays a few operations for all of them.
     """
     rho = ca.vertcat(p["rho_1"], p["rho_2"])
-    paper = rho * surface * switching                                       # (30)
-    bound = p["projection_bound"]
-    factor = ca.fmin(ca.fmax((bound - gamma) / (PROJECTION_LAYER * bound), 0), 1)
-    laws = [paper,
-            paper - rho * p["sigma"] * gamma,
-            paper - rho * p["e_modification"] * ca.fabs(surface) * gamma,
-            ca.if_else(ca.fabs(surface) > p["dead_zone"], paper, 0),
-            paper * factor]
-    code = p["adaptive_law"]
-    rate = laws[-1]
-    for index in range(len(laws) - 2, -1, -1):
-        rate = ca.if_else(code < index + 0.5, laws[index], rate)
-    return rate
+    magnitude = ca.fabs(surface)
+    growth = ca.if_else(magnitude > p["dead_zone"], surface * switching, 0)
+    leak = (p["sigma"] + p["e_modification"] * magnitude) * gamma
+    return rho * (growth - leak)
 
 
-def _hold_below(rate, value, bound):
-    """Zero a positive rate once value reached a positive bound (0 = no bound)."""
-    at_bound = ca.logic_and(bound > 0, ca.logic_and(value >= bound, rate > 0))
-    return ca.if_else(at_bound, 0, rate)
+def _hold_below(rate, value, limit):
+    """No growth once value reached the limit (+inf = no limit): the projection
+    onto value <= limit, written so that at the limit the rate is min(rate, 0)."""
+    return ca.if_else(value >= limit, ca.fmin(rate, 0), rate)
 
 
 def _hold_inside(rate, value, bound):
@@ -179,7 +166,9 @@ def control_law(kind: str, pose, velocity, reference, state, parameters) -> dict
     update_rate = ca.vertcat(integral_rate, gamma_rate)
     integral_rate = ca.vertcat(*[_hold_inside(integral_rate[i], integral[i], integral_limit[i])
                                  for i in range(2)])
-    gamma_rate = ca.vertcat(*[_hold_below(gamma_rate[i], gamma[i], gamma_max[i])
+    projection = motor.effective_limit(p["projection_bound"])
+    gamma_rate = ca.vertcat(*[_hold_below(gamma_rate[i], gamma[i],
+                                          ca.fmin(motor.effective_limit(gamma_max[i]), projection))
                               for i in range(2)])
     return {
         "torque": applied,
@@ -206,10 +195,9 @@ def sampled_update(state, update_rate, parameters) -> ca.SX:
     for i, bound in enumerate((p["integral_limit_1"], p["integral_limit_2"])):
         limit = motor.effective_limit(bound)
         parts.append(ca.fmin(ca.fmax(advanced[i], -limit), limit))
-    # The projection law's bound is exact in the sampled form too: one step of
-    # the continuous law from just below the bound may overshoot it.
-    projection = p["adaptive_law"] > len(names.ADAPTIVE_LAWS) - 1.5
+    # The projection's bound is exact in the sampled form too: one step of the
+    # continuous law from just below the bound may overshoot it.
+    projection = motor.effective_limit(p["projection_bound"])
     for i, bound in enumerate((p["gamma_max_1"], p["gamma_max_2"])):
-        gamma = ca.fmin(advanced[2 + i], motor.effective_limit(bound))
-        parts.append(ca.if_else(projection, ca.fmin(gamma, p["projection_bound"]), gamma))
+        parts.append(ca.fmin(ca.fmin(advanced[2 + i], motor.effective_limit(bound)), projection))
     return ca.vertcat(*parts)

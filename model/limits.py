@@ -13,8 +13,8 @@ reference          pose as above; |v_r|, |w_r| <= 1e3; |v_r'|, |w_r'| <= 1e6
 state              |integral| <= 1e6; |gamma| <= 1e6
 parameters         physical constants, gains, epsilon, rho, T_s: in (0, 1e8];
                    k_b, V_max, K, gamma_max, integral_limit: in [0, 1e8];
-                   anti_windup: in [0, 1]; adaptive_law: in [0, 4];
-                   sigma, e_modification, dead_zone: in [0, 1e8]
+                   anti_windup: in [0, 1];
+                   sigma, e_modification, dead_zone, projection_bound: in [0, 1e8]
 =================  =========================================================
 
 Every element must also be finite (NaN and +-Inf are faults before any range test).
@@ -56,14 +56,12 @@ INPUT_NAMES = ("pose", "velocity", "reference", "state", "parameters")
 _NONNEGATIVE_PARAMETERS = {"back_emf_constant", "voltage_limit", "switching_gain_1",
                            "switching_gain_2", "gamma_max_1", "gamma_max_2",
                            "integral_limit_1", "integral_limit_2", "sigma",
-                           "e_modification", "dead_zone"}
+                           "e_modification", "dead_zone", "projection_bound"}
 
 
 def _parameter_limit(name: str) -> tuple[float, float, bool]:
     if name == "anti_windup":
         return (0.0, 1.0, False)
-    if name == "adaptive_law":
-        return (0.0, float(len(names.ADAPTIVE_LAWS) - 1), False)
     if name in _NONNEGATIVE_PARAMETERS:
         return (0.0, PARAMETER_LIMIT, False)
     return (0.0, PARAMETER_LIMIT, True)

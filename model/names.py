@@ -62,14 +62,14 @@ CONTROLLER_PARAMETERS = [
     "integral_limit_2",     # bound on |integral_w| [rad]; 0 = unbounded (paper)
     "anti_windup",          # 1 = freeze integral and gamma while V saturates
     "sample_period",        # controller period T_s [s] (sampled step only)
-    "adaptive_law",         # code of the adaptive law (30): index in ADAPTIVE_LAWS
-    "sigma",                # sigma-modification leakage sigma [1/s^2 per m/s^2]
-    "e_modification",       # e-modification leakage sigma_e [1/(m/s)]
-    "dead_zone",            # no adaptation while |s_i| <= dead_zone [m/s, rad/s]
-    "projection_bound",     # projection keeps Gamma_hat_i <= bound [m/s^2, rad/s^2]
+    "sigma",                # sigma-modification leakage; 0 = none (paper)
+    "e_modification",       # e-modification leakage [1/(m/s)]; 0 = none (paper)
+    "dead_zone",            # no adaptation while |s_i| <= dead_zone [m/s, rad/s]; 0 = none
+    "projection_bound",     # projection keeps Gamma_hat_i <= bound; 0 = none (paper)
 ]
 
-#: Adaptive laws of the ASMC, in the order of their ``adaptive_law`` code.
+#: Adaptive laws of the ASMC (config ``adaptive.law``): each switches on one of
+#: the parameters above, the others stay 0.
 ADAPTIVE_LAWS = ["paper", "sigma", "e_modification", "dead_zone", "projection"]
 
 #: What the simulated world is: true robot, motor, disturbance and payload.

@@ -192,9 +192,11 @@ class Config:
             "integral_limit_2": sa.integral_limit[1],
             "anti_windup": 1.0 if sa.anti_windup else 0.0,
             "sample_period": self.sample_period,
-            "adaptive_law": float(names.ADAPTIVE_LAWS.index(a.law)),
-            "sigma": a.sigma, "e_modification": a.e_modification,
-            "dead_zone": a.dead_zone, "projection_bound": a.projection_bound,
+            # Only the selected law's parameter is passed; 0 switches a modification off.
+            "sigma": a.sigma if a.law == "sigma" else 0.0,
+            "e_modification": a.e_modification if a.law == "e_modification" else 0.0,
+            "dead_zone": a.dead_zone if a.law == "dead_zone" else 0.0,
+            "projection_bound": a.projection_bound if a.law == "projection" else 0.0,
         }
         return [float(values[n]) for n in names.CONTROLLER_PARAMETERS]
 

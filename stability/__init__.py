@@ -2,11 +2,14 @@
 
 ``lyapunov`` (candidates and derivatives along the model's closed loop),
 ``search`` (sampling + IPOPT worst case over a box), ``claims`` (each claim,
-its region and its ``holds_under``), ``reevaluate`` (second-path check of a
-point), ``sampled_data`` (linearised sampled loop, period limit, warning),
+its region, hypotheses and ``holds_under``), ``corrected`` (the corrected
+Theorem 1 and the adaptive-law claims), ``interval`` (interval arithmetic over
+the SX graph) and ``certificate`` (branch and bound: PROVED verdicts),
+``reevaluate`` (second-path check of a point), ``sampled_data`` (linearised
+sampled loop, period limit, warning),
 ``report`` / ``command`` (``wmr-asmc check``), ``readme`` (README table).
 Nothing is imported here, so ``wmr-asmc simulate`` pays only for what it uses.
 """
 
-__all__ = ["lyapunov", "search", "claims", "reevaluate", "sampled_data", "report",
-           "command", "readme"]
+__all__ = ["lyapunov", "search", "claims", "corrected", "interval", "certificate",
+           "reevaluate", "sampled_data", "report", "command", "readme"]

@@ -41,7 +41,7 @@ NUMERIC = {
     "adaptive.sigma": ("real", 0.01, 0.0, False),
     "adaptive.e_modification": ("real", 0.25, 0.0, False),
     "adaptive.dead_zone": ("real", 0.025, 0.0, False),
-    "adaptive.projection_bound": ("real", 5.0, 0.0, True),      # bound > 0
+    "adaptive.projection_bound": ("real", 5.0, 0.0, True),      # bound > 0 (0 would mean none)
     "safety.integral_limit": ("pair", [0.0, 0.0], 0.0, False),  # 0 = unbounded
     "plant.mass_scale": ("real", 1.0, 0.0, True),
     "plant.inertia_scale": ("real", 1.0, 0.0, True),

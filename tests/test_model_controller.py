@@ -115,7 +115,7 @@ def test_model_controller_law_matches_numpy_transcription(numpy_baseline, kind, 
 def test_model_controller_adaptive_laws_match_their_formulas(law):
     """Gamma_hat' of each adaptive law, written out here from the law's own s:
     r = rho s sat(s); sigma: r - rho sigma G; e-modification: r - rho sigma_e |s| G;
-    dead zone: r if |s| > d0 else 0; projection: r clip((Gp - G)/(0.1 Gp), 0, 1)."""
+    dead zone: r if |s| > d0 else 0; projection: r below the bound, min(r, 0) at or above it."""
     cfg = config.scenario("eight", "asmc").with_values(adaptive={"law": law})
     a, epsilon = cfg.adaptive, cfg.sliding.epsilon
     rho = np.array(a.rho)
@@ -133,8 +133,7 @@ def test_model_controller_adaptive_laws_match_their_formulas(law):
         expected = {"paper": r, "sigma": r - rho * a.sigma * gamma,
                     "e_modification": r - rho * a.e_modification * np.abs(s) * gamma,
                     "dead_zone": np.where(np.abs(s) > a.dead_zone, r, 0.0),
-                    "projection": r * np.clip((a.projection_bound - gamma)
-                                              / (0.1 * a.projection_bound), 0, 1)}[law]
+                    "projection": np.where(gamma >= a.projection_bound, np.minimum(r, 0), r)}[law]
         got = np.asarray(outputs["state_rate"]).ravel()[2:4]
         assert np.allclose(got, expected, rtol=1e-12, atol=1e-12), (law, got, expected)
         checked += 1

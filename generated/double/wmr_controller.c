@@ -67,11 +67,10 @@ static const wmr_limit wmr_limits_parameters[WMR_NP_CONTROLLER] = {
     {0.0, 100000000.0, 0}, /* integral_limit_2 */
     {0.0, 1.0, 0}, /* anti_windup */
     {0.0, 100000000.0, 1}, /* sample_period */
-    {0.0, 4.0, 0}, /* adaptive_law */
     {0.0, 100000000.0, 0}, /* sigma */
     {0.0, 100000000.0, 0}, /* e_modification */
     {0.0, 100000000.0, 0}, /* dead_zone */
-    {0.0, 100000000.0, 1}, /* projection_bound */
+    {0.0, 100000000.0, 0}, /* projection_bound */
 };
 
 /* 0: inside, 1: out of range, 2: not finite.  The classification of a sample

@@ -103,11 +103,10 @@ static inline int wmr_inputs_plainly_valid(const double pose[WMR_NPOSE],
         && wmr_within_closed_low(parameters[WMR_CONTROLLER_PARAMETER_INTEGRAL_LIMIT_2], UINT64_C(0x4197D78400000000)) /* [0, 1e+08] */
         && wmr_within_closed_low(parameters[WMR_CONTROLLER_PARAMETER_ANTI_WINDUP], UINT64_C(0x3FF0000000000000)) /* [0, 1] */
         && wmr_within_open_low(parameters[WMR_CONTROLLER_PARAMETER_SAMPLE_PERIOD], UINT64_C(0x4197D78400000000)) /* (0, 1e+08] */
-        && wmr_within_closed_low(parameters[WMR_CONTROLLER_PARAMETER_ADAPTIVE_LAW], UINT64_C(0x4010000000000000)) /* [0, 4] */
         && wmr_within_closed_low(parameters[WMR_CONTROLLER_PARAMETER_SIGMA], UINT64_C(0x4197D78400000000)) /* [0, 1e+08] */
         && wmr_within_closed_low(parameters[WMR_CONTROLLER_PARAMETER_E_MODIFICATION], UINT64_C(0x4197D78400000000)) /* [0, 1e+08] */
         && wmr_within_closed_low(parameters[WMR_CONTROLLER_PARAMETER_DEAD_ZONE], UINT64_C(0x4197D78400000000)) /* [0, 1e+08] */
-        && wmr_within_open_low(parameters[WMR_CONTROLLER_PARAMETER_PROJECTION_BOUND], UINT64_C(0x4197D78400000000)) /* (0, 1e+08] */;
+        && wmr_within_closed_low(parameters[WMR_CONTROLLER_PARAMETER_PROJECTION_BOUND], UINT64_C(0x4197D78400000000)) /* [0, 1e+08] */;
 }
 
 #endif /* WMR_GENERATED_INPUT_GUARD_H */

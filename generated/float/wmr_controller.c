@@ -67,11 +67,10 @@ static const wmr_limit wmr_limits_parameters[WMR_NP_CONTROLLER] = {
     {0.0f, 100000000.0f, 0}, /* integral_limit_2 */
     {0.0f, 1.0f, 0}, /* anti_windup */
     {0.0f, 100000000.0f, 1}, /* sample_period */
-    {0.0f, 4.0f, 0}, /* adaptive_law */
     {0.0f, 100000000.0f, 0}, /* sigma */
     {0.0f, 100000000.0f, 0}, /* e_modification */
     {0.0f, 100000000.0f, 0}, /* dead_zone */
-    {0.0f, 100000000.0f, 1}, /* projection_bound */
+    {0.0f, 100000000.0f, 0}, /* projection_bound */
 };
 
 /* 0: inside, 1: out of range, 2: not finite.  The classification of a sample

@@ -33,8 +33,8 @@
  *       switching_gain_1 [0, 1e+08], switching_gain_2 [0, 1e+08], rho_1 (0, 1e+08],
  *       rho_2 (0, 1e+08], gamma_max_1 [0, 1e+08], gamma_max_2 [0, 1e+08],
  *       integral_limit_1 [0, 1e+08], integral_limit_2 [0, 1e+08], anti_windup [0, 1],
- *       sample_period (0, 1e+08], adaptive_law [0, 4], sigma [0, 1e+08], e_modification [0,
- *       1e+08], dead_zone [0, 1e+08], projection_bound (0, 1e+08]
+ *       sample_period (0, 1e+08], sigma [0, 1e+08], e_modification [0, 1e+08], dead_zone [0,
+ *       1e+08], projection_bound [0, 1e+08]
  */
 
 #include "../wmr_dimensions.h"

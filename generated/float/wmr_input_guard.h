@@ -103,11 +103,10 @@ static inline int wmr_inputs_plainly_valid(const float pose[WMR_NPOSE],
         && wmr_within_closed_low(parameters[WMR_CONTROLLER_PARAMETER_INTEGRAL_LIMIT_2], 0x4CBEBC20u) /* [0, 1e+08] */
         && wmr_within_closed_low(parameters[WMR_CONTROLLER_PARAMETER_ANTI_WINDUP], 0x3F800000u) /* [0, 1] */
         && wmr_within_open_low(parameters[WMR_CONTROLLER_PARAMETER_SAMPLE_PERIOD], 0x4CBEBC20u) /* (0, 1e+08] */
-        && wmr_within_closed_low(parameters[WMR_CONTROLLER_PARAMETER_ADAPTIVE_LAW], 0x40800000u) /* [0, 4] */
         && wmr_within_closed_low(parameters[WMR_CONTROLLER_PARAMETER_SIGMA], 0x4CBEBC20u) /* [0, 1e+08] */
         && wmr_within_closed_low(parameters[WMR_CONTROLLER_PARAMETER_E_MODIFICATION], 0x4CBEBC20u) /* [0, 1e+08] */
         && wmr_within_closed_low(parameters[WMR_CONTROLLER_PARAMETER_DEAD_ZONE], 0x4CBEBC20u) /* [0, 1e+08] */
-        && wmr_within_open_low(parameters[WMR_CONTROLLER_PARAMETER_PROJECTION_BOUND], 0x4CBEBC20u) /* (0, 1e+08] */;
+        && wmr_within_closed_low(parameters[WMR_CONTROLLER_PARAMETER_PROJECTION_BOUND], 0x4CBEBC20u) /* [0, 1e+08] */;
 }
 
 #endif /* WMR_GENERATED_INPUT_GUARD_H */
