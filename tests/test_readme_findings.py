@@ -1,0 +1,83 @@
+"""The README's stability findings: the block is what `wmr-asmc check` says today,
+and the labelled interpretations rest on the numbers of the tool-written tables."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+
+from wmr_asmc.model import config as configuration
+from wmr_asmc.sim import c_simulator
+from wmr_asmc.sim.metrics import wrap_angle
+from wmr_asmc.stability import readme, report
+from wmr_asmc.util import readme_blocks
+
+
+def block(name: str) -> str:
+    text = readme_blocks.README.read_text(encoding="utf-8")
+    start, end = f"<!-- {name}:start -->", f"<!-- {name}:end -->"
+    return text[text.index(start) + len(start):text.index(end)].strip()
+
+
+def table_rows(name: str) -> list[list[str]]:
+    rows = [line for line in block(name).splitlines() if line.startswith("| ")]
+    return [[cell.strip() for cell in line.strip("|").split("|")] for line in rows[1:]]
+
+
+def drift() -> dict:
+    """(law, duration) -> (tail max error, tail max |s|, Gamma_hat_1, Gamma_hat_2, |s2| Gamma_hat_2)."""
+    return {(row[0], float(row[1])): tuple(float(cell) for cell in row[2:7])
+            for row in table_rows("drift")}
+
+
+def test_readme_findings_block_is_current():
+    """The findings table is what the default check prints today
+    (regenerate with `python -m wmr_asmc.stability.readme`)."""
+    results = report.run_check(configuration.from_mapping({}))
+    text = readme_blocks.README.read_text(encoding="utf-8")
+    assert readme.replace_findings(text, readme.findings_text(results)) == text, \
+        "README findings are stale: run `.venv/bin/python -m wmr_asmc.stability.readme`"
+
+
+def test_readme_drift_rows_match_an_independent_run():
+    """The 20 s row of the drift table, recomputed from the simulator's table in memory."""
+    config = configuration.scenario("line", "asmc").with_values(scenario={"duration": 20.0})
+    run = c_simulator.simulate(config)
+    table = run.table
+    rows = len(table["t"])
+    tail = slice(int(0.9 * rows), rows)
+    error = np.sqrt(table["x_e"][tail]**2 + table["y_e"][tail]**2
+                    + wrap_angle(table["theta_e"][tail])**2)
+    measured = (error.max(), max(np.abs(table["s1"][tail]).max(), np.abs(table["s2"][tail]).max()),
+                table["gamma1"][-1], table["gamma2"][-1],
+                np.mean(np.abs(table["s2"][tail]) * table["gamma2"][tail]))
+    printed = drift()["paper", 20.0]
+    for value, shown in zip(measured, printed):
+        assert value == pytest.approx(shown, rel=5e-3)
+
+
+def test_readme_interpretation_gamma_grows_while_s_shrinks():
+    """'Law (30) drives s -> 0 only slowly and pays with a Gamma_hat that keeps
+    growing': on the paper's rows, longer runs have a smaller tail error and a
+    larger Gamma_hat_2, and |s2| Gamma_hat_2 stays of the order of eps |delta|."""
+    rows = sorted((duration, values) for (law, duration), values in drift().items()
+                  if law == "paper")
+    assert len(rows) >= 3
+    errors = [values[0] for _, values in rows]
+    gammas = [values[3] for _, values in rows]
+    assert all(a > b for a, b in zip(errors, errors[1:]))
+    assert all(a < b for a, b in zip(gammas, gammas[1:]))
+    eps_delta = float(re.search(r"eps \|delta\| = ([0-9.eE+-]+)\)", block("drift")).group(1))
+    assert all(0.25 * eps_delta < values[4] < 2 * eps_delta for _, values in rows)
+
+
+def test_readme_interpretation_leaky_laws_stop_the_drift():
+    """On the longest run every leaky law (sigma, e-modification) and the
+    projection end with a smaller Gamma_hat_2 than the paper's law."""
+    table = drift()
+    longest = max(duration for law, duration in table if law == "paper")
+    paper = table["paper", longest][3]
+    for law in ("sigma", "e_modification", "projection"):
+        assert table[law, longest][3] < paper, law
