@@ -463,12 +463,15 @@ def check_theorem1(checker: _Checker) -> dict:
     scale = true_scale(config)
     heavy = checker.model("asmc", scale)
     heavy_objective = Objective("V_rate_true_plant", heavy.function(
-        "v_rate_true", heavy.rate(heavy.v1 + heavy.v2)), base_box(config), bound, "theorem1")
+        "v_rate_true", heavy.rate(heavy.v1 + heavy.v2)), base_box(config), bound,
+        "theorem1_true_plant")
     worst = checker.worst(heavy_objective)
     lumped = lumped_uncertainty(checker, scale, worst.named_point())
     result["true_plant_search"] = {
         "true_over_nominal": {"mass": scale[0], "inertia": scale[1]},
         "worst_value": worst.value, "worst_point": worst.named_point(),
+        "reevaluated_value": reevaluate.value(config, heavy_objective.claim,
+                                              worst.named_point(), bound),
         "lumped_delta": lumped,
         "hypothesis": _bounded_delta(lumped, bound)}
     result["simulation"] = {trajectory: _tail(checker.simulation(trajectory, payload=True))

@@ -40,8 +40,6 @@ def _setup(claim: str):
         return "smc", False, True
     if claim == "theorem1_true_plant":
         return "asmc", True, True
-    if claim == "theorem1_restricted":
-        return "asmc", True, False
     return "asmc", False, True
 
 

@@ -125,6 +125,7 @@ def test_stability_claims_theorem1_fails_on_the_surface_within_its_hypothesis(co
     # The larger V' with the heavier true robot lies outside |delta_i| <= Gamma*_i.
     heavy = result["true_plant_search"]
     assert heavy["worst_value"] > result["worst_value"]
+    assert heavy["reevaluated_value"] == pytest.approx(heavy["worst_value"], rel=1e-6)
     assert not heavy["hypothesis"]["holds"]
     assert max(abs(d) for d in heavy["lumped_delta"]) > bound
 
