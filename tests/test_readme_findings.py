@@ -81,3 +81,57 @@ def test_readme_interpretation_leaky_laws_stop_the_drift():
     paper = table["paper", longest][3]
     for law in ("sigma", "e_modification", "projection"):
         assert table[law, longest][3] < paper, law
+
+
+def laws() -> dict:
+    """(preset, law) -> the laws table's cells by header."""
+    lines = [line for line in block("laws").splitlines() if line.startswith("| ")]
+    header = [cell.strip() for cell in lines[0].strip("|").split("|")]
+    out = {}
+    for line in lines[1:]:
+        cells = dict(zip(header, (cell.strip() for cell in line.strip("|").split("|"))))
+        out[cells["preset"], cells["law"]] = cells
+    return out
+
+
+def _rate(cell: str) -> float:
+    done, total = cell.split(" ")[0].split("/")
+    return int(done) / int(total)
+
+
+def test_readme_laws_goal_lines_follow_the_table():
+    """Each 'goal met / not met' line is what the table's own numbers say:
+    >= 99.5 % convergence on both presets, largest Gamma_hat < 1e3 and the
+    lower MSE than SMC in >= 60 % of the runs."""
+    table = laws()
+    presets = sorted({preset for preset, _ in table})
+    assert presets == ["paper", "realistic"]
+    for law in sorted({law for _, law in table}):
+        rows = [table[preset, law] for preset in presets]
+        met = all(_rate(r["ASMC converged"]) >= 0.995 and float(r["max Gamma_hat"]) < 1e3
+                  and float(r["ASMC lower MSE"].rstrip("%")) >= 60 for r in rows)
+        line = next(line for line in block("laws").splitlines() if line.startswith(f"- {law}:"))
+        assert line.endswith("goal met" if met else "goal not met"), law
+
+
+def test_readme_interpretation_robust_laws_meet_the_goal_and_paper_law_does_not():
+    """The summary's interpretation: sigma, e-modification and projection meet
+    the goal, (30) and the dead zone do not; e-modification's Gamma_hat stays
+    within a sampled step of 1/sigma_e; their voltage variation exceeds SMC's
+    (the default campaign's SMC rows)."""
+    text = block("laws")
+    for law in ("sigma", "e_modification", "projection"):
+        assert f"- {law}:" in text and next(
+            line for line in text.splitlines() if line.startswith(f"- {law}:")).endswith("goal met")
+    for law in ("paper", "dead_zone"):
+        assert next(line for line in text.splitlines()
+                    if line.startswith(f"- {law}:")).endswith("goal not met")
+    table = laws()
+    sigma_e = configuration.from_mapping({}).adaptive.e_modification
+    assert float(table["realistic", "e_modification"]["max Gamma_hat"]) <= 1 / sigma_e
+    assert float(table["paper", "e_modification"]["max Gamma_hat"]) <= 2 / sigma_e
+    # The campaign block's first table (9 columns): median voltage TV is the 7th.
+    smc_voltage = {row[0]: float(row[6]) for row in table_rows("sweep")
+                   if len(row) == 9 and row[1] == "SMC"}
+    for preset in ("realistic", "paper"):
+        assert float(table[preset, "e_modification"]["median voltage TV [V/s]"]) > smc_voltage[preset]
