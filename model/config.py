@@ -1,8 +1,10 @@
-"""TOML scenario files (spec section 8): presets, loading, validation.
+"""TOML scenario files: presets, loading, validation (``docs/configuration.md``).
 
 Every key is optional; the preset fills the rest.  An unknown key, a wrong
 type or a value out of range raises :class:`model.parameters.ConfigError`
-naming the dotted key and the allowed range.  Nothing here writes files.
+naming the dotted key and the allowed range.  The schema, the presets and the
+per-trajectory defaults are all read from :data:`model.table.SECTIONS`.
+Nothing here writes files.
 """
 
 from __future__ import annotations
@@ -13,11 +15,12 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from .parameters import (CONTROLLERS, TRAJECTORIES, Adaptive, Config, ConfigError,
-                         Kinematic, Motor, Plant, Reference, Robot, Safety, Scenario,
-                         Simulation, Sliding)
+from . import table
+from .entries import Key, Range
+from .parameters import SECTION_TYPES, Config, ConfigError, Scenario
 
-__all__ = ["PRESETS", "SCENARIOS", "load", "from_mapping", "from_toml", "scenario"]
+__all__ = ["Field", "SCHEMA", "PRESETS", "SCENARIOS", "load", "from_mapping", "from_toml",
+           "scenario"]
 
 
 @dataclass(frozen=True)
@@ -31,6 +34,12 @@ class Field:
     choices: tuple[str, ...] = ()
     unit: str = ""
 
+    @classmethod
+    def from_key(cls, key: Key) -> "Field":
+        interval = key.range or Range()
+        return cls(key.kind, interval.low, interval.high, interval.low_open, key.choices,
+                   key.unit_text)
+
     def describe(self) -> str:
         if self.kind == "bool":
             return "true or false"
@@ -38,8 +47,7 @@ class Field:
             return "a string"
         if self.kind == "choice":
             return "one of " + ", ".join(f'"{c}"' for c in self.choices)
-        low = "(" if self.low_open else "["
-        interval = f"{low}{self.low:g}, {self.high:g}]".replace("inf]", "inf)")
+        interval = Range(self.low, self.high, self.low_open).text()
         count = {"pair": "2 numbers each in ", "triple": "3 numbers each in "}.get(self.kind, "a number in ")
         return count + interval + (f" {self.unit}" if self.unit else "")
 
@@ -63,114 +71,30 @@ class Field:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ConfigError(f"{key} = {value!r}: must be {self.describe()}")
         value = float(value)
-        too_low = value <= self.low if self.low_open else value < self.low
-        if not math.isfinite(value) or too_low or value > self.high:
+        if not Range(self.low, self.high, self.low_open).contains(value):
             raise ConfigError(f"{key} = {value!r}: must be {self.describe()}")
         return value
 
 
-POSITIVE = dict(low=0.0, low_open=True)
-NONNEGATIVE = dict(low=0.0)
-
-#: section -> (dataclass, key -> Field).  The public contract of spec section 8
-#: plus documented extensions; keys are never renamed.
+#: section -> (dataclass, key -> Field), from :data:`model.table.SECTIONS`.  A
+#: public contract: keys are never renamed.
 SCHEMA: dict[str, tuple[type, dict[str, Field]]] = {
-    "robot": (Robot, {
-        "mass": Field("real", **POSITIVE, high=1e4, unit="kg"),
-        "inertia": Field("real", **POSITIVE, high=1e4, unit="kg m^2"),
-        "wheel_separation": Field("real", **POSITIVE, high=100.0, unit="m"),
-        "wheel_radius": Field("real", **POSITIVE, high=10.0, unit="m"),
-    }),
-    "motor": (Motor, {
-        "armature_resistance": Field("real", **POSITIVE, high=1e4, unit="ohm"),
-        "torque_constant": Field("real", **POSITIVE, high=1e3, unit="N m/A"),
-        "back_emf_constant": Field("real", **NONNEGATIVE, high=1e3, unit="V s/rad"),
-        "gear_ratio": Field("real", **POSITIVE, high=1e5),
-        "voltage_limit": Field("real", **NONNEGATIVE, high=1e4, unit="V (0 = no saturation)"),
-    }),
-    "kinematic": (Kinematic, {
-        "k1": Field("real", **POSITIVE, high=1e4, unit="1/s"),
-        "k2": Field("real", **POSITIVE, high=1e4, unit="1/m^2"),
-        "k3": Field("real", **POSITIVE, high=1e4, unit="1/m"),
-    }),
-    "sliding": (Sliding, {
-        "beta": Field("real", **POSITIVE, high=1e4, unit="1/s"),
-        "epsilon": Field("real", **POSITIVE, high=1e4),
-        "switching_gain": Field("pair", **POSITIVE, high=1e6),
-    }),
-    "adaptive": (Adaptive, {
-        "rho": Field("pair", **POSITIVE, high=1e8),
-        "gamma0": Field("pair", **NONNEGATIVE, high=1e6),
-        "gamma_max": Field("pair", **NONNEGATIVE, high=1e6, unit="(0 = unbounded)"),
-    }),
-    "safety": (Safety, {
-        "anti_windup": Field("bool"),
-        "integral_limit": Field("pair", **NONNEGATIVE, high=1e6, unit="(0 = unbounded)"),
-    }),
-    "plant": (Plant, {
-        "mass_scale": Field("real", **POSITIVE, high=100.0),
-        "inertia_scale": Field("real", **POSITIVE, high=100.0),
-    }),
-    "reference": (Reference, {
-        "x": Field("text"),
-        "y": Field("text"),
-    }),
-    "scenario": (Scenario, {
-        "trajectory": Field("choice", choices=TRAJECTORIES),
-        "controller": Field("choice", choices=CONTROLLERS),
-        "duration": Field("real", **POSITIVE, high=1e6, unit="s"),
-        "q0": Field("triple", low=-1e6, high=1e6, unit="m, m, rad"),
-        "disturbance": Field("bool"),
-        "payload": Field("bool"),
-        "disturbance_amplitude": Field("real", **NONNEGATIVE, high=1e4),
-        "disturbance_frequency": Field("real", **NONNEGATIVE, high=1e4, unit="rad/s"),
-        "payload_time": Field("real", **NONNEGATIVE, high=1e6, unit="s"),
-        "payload_factor": Field("real", low=-0.9, high=10.0),
-    }),
-    "sim": (Simulation, {
-        "dt": Field("real", **POSITIVE, high=0.1, unit="s"),
-        "control_rate": Field("real", **NONNEGATIVE, high=1e6, unit="Hz (0 = continuous)"),
-    }),
-}
+    section.name: (SECTION_TYPES[section.name],
+                   {key.name: Field.from_key(key) for key in section.keys})
+    for section in table.SECTIONS}
 
-#: Section 6 of the spec.  Gains are the project's choice (README, "Gains").
-_GAINS = {
-    "kinematic": {"k1": 1.0, "k2": 5.0, "k3": 2.0},
-    "sliding": {"beta": 5.0, "epsilon": 0.05, "switching_gain": [1.0, 1.0]},
-    "adaptive": {"rho": [50.0, 50.0], "gamma0": [0.0, 0.0]},
-}
-
-
-def _with_gains(sections: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
-    """The preset's own keys merged over the default gains, key by key."""
-    merged = {section: dict(values) for section, values in _GAINS.items()}
-    for section, values in sections.items():
-        merged.setdefault(section, {}).update(values)
-    return merged
-
-
+#: preset -> section -> key -> value: every key's default under that preset.
 PRESETS: dict[str, dict[str, dict[str, Any]]] = {
-    "paper": _with_gains({
-        "robot": {"mass": 5.0, "inertia": 2.5, "wheel_separation": 0.06, "wheel_radius": 0.15},
-        "motor": {"voltage_limit": 0.0},
-        "adaptive": {"gamma_max": [0.0, 0.0]},
-        "safety": {"anti_windup": False, "integral_limit": [0.0, 0.0]},
-    }),
-    "realistic": _with_gains({
-        "robot": {"mass": 5.0, "inertia": 2.5, "wheel_separation": 0.30, "wheel_radius": 0.03},
-        "motor": {"armature_resistance": 2.18, "torque_constant": 0.0116,
-                  "back_emf_constant": 0.0116, "gear_ratio": 30.0, "voltage_limit": 12.0},
-        "adaptive": {"gamma_max": [50.0, 50.0]},
-        "safety": {"anti_windup": True, "integral_limit": [2.0, 2.0]},
-    }),
-}
+    preset: {section.name: {key.name: key.default_for(preset) for key in section.keys}
+             for section in table.SECTIONS}
+    for preset in table.PRESET_NAMES}
 
-#: Per-trajectory defaults the user did not set (spec section 6).
+#: trajectory -> scenario key -> value used when the file does not set the key.
 _TRAJECTORY_DEFAULTS = {
-    "line": {"duration": 20.0, "q0": (0.0, 0.0, 0.0)},
-    "eight": {"duration": 60.0, "q0": (-5.0, -1.0, 0.0)},
-    "expression": {"duration": 20.0, "q0": (0.0, 0.0, 0.0)},
-}
+    trajectory: {key.name: key.trajectories[trajectory]
+                 for section in table.SECTIONS if section.name == "scenario"
+                 for key in section.keys if key.trajectories}
+    for trajectory in table.TRAJECTORIES}
 
 #: Named scenarios of the CLI (``--scenario NAME``).
 SCENARIOS: dict[str, dict[str, dict[str, Any]]] = {
@@ -187,7 +111,7 @@ def from_mapping(data: dict[str, Any]) -> Config:
     """Validate a parsed TOML mapping and fill it from its preset."""
     if not isinstance(data, dict):
         raise ConfigError("the configuration must be a TOML table")
-    preset_name = data.get("preset", "paper")
+    preset_name = data.get("preset", table.PRESET_NAMES[0])
     if not isinstance(preset_name, str) or preset_name not in PRESETS:
         raise ConfigError(f"preset = {preset_name!r}: must be one of "
                           + ", ".join(f'"{p}"' for p in PRESETS))

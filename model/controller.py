@@ -21,11 +21,10 @@ import casadi as ca
 
 from . import motor, names, robot, tracking
 from .symbols import unpack
+from .table import CONTROLLERS
 
 __all__ = ["kinematic_velocity", "kinematic_velocity_rate", "saturation", "control_law",
            "CONTROLLERS"]
-
-CONTROLLERS = ("smc", "asmc")
 
 
 def saturation(surface, epsilon):
@@ -99,9 +98,11 @@ def control_law(kind: str, pose, velocity, reference, state, parameters) -> dict
     p = unpack(parameters, names.CONTROLLER_PARAMETERS)
     motor_constants = (p["armature_resistance"], p["torque_constant"],
                        p["back_emf_constant"], p["gear_ratio"])
-    reference_pose, reference_velocity = reference[0:3], reference[3:5]
-    reference_acceleration = reference[5:7]
-    integral, gamma = state[0:2], state[2:4]
+    reference_pose = reference[names.REFERENCE.group("pose")]
+    reference_velocity = reference[names.REFERENCE.group("velocity")]
+    reference_acceleration = reference[names.REFERENCE.group("acceleration")]
+    integral = state[names.CONTROLLER_STATE.group("integral")]
+    gamma = state[names.CONTROLLER_STATE.group("gamma")]
 
     error = tracking.tracking_error(pose, reference_pose)
     commanded = kinematic_velocity(error, reference_velocity, p["k1"], p["k2"], p["k3"])
@@ -162,10 +163,12 @@ def sampled_update(state, update_rate, parameters) -> ca.SX:
     """
     p = unpack(parameters, names.CONTROLLER_PARAMETERS)
     advanced = state + p["sample_period"] * update_rate
+    integral = advanced[names.CONTROLLER_STATE.group("integral")]
+    gamma = advanced[names.CONTROLLER_STATE.group("gamma")]
     parts = []
     for i, bound in enumerate((p["integral_limit_1"], p["integral_limit_2"])):
         limit = motor.effective_limit(bound)
-        parts.append(ca.fmin(ca.fmax(advanced[i], -limit), limit))
+        parts.append(ca.fmin(ca.fmax(integral[i], -limit), limit))
     for i, bound in enumerate((p["gamma_max_1"], p["gamma_max_2"])):
-        parts.append(ca.fmin(advanced[2 + i], motor.effective_limit(bound)))
+        parts.append(ca.fmin(gamma[i], motor.effective_limit(bound)))
     return ca.vertcat(*parts)

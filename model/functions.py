@@ -9,12 +9,17 @@ from __future__ import annotations
 
 import casadi as ca
 
-from . import controller, motor, names, plant, reference, robot, tracking
+from . import controller, limits, motor, names, plant, reference, robot, tracking
+from .entries import join
 from .symbols import vector
 
 __all__ = ["kinematics", "wheel_speeds", "motor_voltage", "motor_torque", "plant_ode",
            "plant_rk4", "tracking_error", "error_dynamics", "control_law_function",
-           "controller_step", "closed_loop_rk4", "build_all", "LAW_OUTPUTS"]
+           "controller_step", "closed_loop_rk4", "build_all", "LAW_OUTPUTS", "JOINT_STATE"]
+
+#: Plant state then controller state: the joint state of the closed-loop RK4 step.
+JOINT_STATE = join("JOINT_STATE", "plant state then controller state",
+                   plant=names.PLANT_STATE, controller=names.CONTROLLER_STATE)
 
 #: Outputs of the continuous law and of the sampled step, in order.
 LAW_OUTPUTS = ["torque", "voltage", "state_rate", "surface", "velocity_error",
@@ -27,7 +32,7 @@ def kinematics() -> ca.Function:
     """``wmr_kinematics(pose, velocity) -> pose_rate``, eq. (2)."""
     pose, velocity = vector("pose", names.POSE), vector("velocity", names.VELOCITY)
     return ca.Function("wmr_kinematics", [pose, velocity],
-                       [robot.kinematics(pose[2], velocity)],
+                       [robot.kinematics(pose[names.POSE.index("theta")], velocity)],
                        ["pose", "velocity"], ["pose_rate"])
 
 
@@ -97,37 +102,35 @@ def tracking_error() -> ca.Function:
 def error_dynamics() -> ca.Function:
     """``wmr_error_dynamics(pose, velocity, reference_pose, reference_velocity)``: (6) by chain rule."""
     pose, velocity = vector("pose", names.POSE), vector("velocity", names.VELOCITY)
-    target, target_velocity = vector("reference_pose", names.POSE), ca.SX.sym("reference_velocity", 2)
+    target = vector("reference_pose", names.POSE)
+    target_velocity = vector("reference_velocity", names.VELOCITY)
     return ca.Function("wmr_error_dynamics", [pose, velocity, target, target_velocity],
                        [tracking.error_dynamics(pose, velocity, target, target_velocity)],
                        ["pose", "velocity", "reference_pose", "reference_velocity"],
                        ["tracking_error_rate"])
 
 
-def _law_inputs():
-    return [vector("pose", names.POSE), vector("velocity", names.VELOCITY),
-            vector("reference", names.REFERENCE), vector("state", names.CONTROLLER_STATE),
-            vector("parameters", names.CONTROLLER_PARAMETERS)]
-
-
-_LAW_INPUT_NAMES = ["pose", "velocity", "reference", "state", "parameters"]
+def _law_inputs() -> dict[str, ca.SX]:
+    """One symbol per step input, in the order of :data:`model.limits.INPUT_VECTORS`."""
+    return {label: vector(label, entries) for label, entries in limits.INPUT_VECTORS.items()}
 
 
 def control_law_function(kind: str) -> ca.Function:
     """``wmr_<kind>_law``: the continuous-time law, state derivative instead of update."""
     inputs = _law_inputs()
-    law = controller.control_law(kind, *inputs)
-    return ca.Function(f"wmr_{kind}_law", inputs, [law[n] for n in LAW_OUTPUTS],
-                       _LAW_INPUT_NAMES, LAW_OUTPUTS)
+    law = controller.control_law(kind, **inputs)
+    return ca.Function(f"wmr_{kind}_law", list(inputs.values()), [law[n] for n in LAW_OUTPUTS],
+                       list(inputs), LAW_OUTPUTS)
 
 
 def controller_step(kind: str) -> ca.Function:
     """``wmr_<kind>_step``: one firmware sample (outputs, then z advanced by T_s)."""
     inputs = _law_inputs()
-    law = controller.control_law(kind, *inputs)
-    law["state_next"] = controller.sampled_update(inputs[3], law["update_rate"], inputs[4])
-    return ca.Function(f"wmr_{kind}_step", inputs, [law[n] for n in STEP_OUTPUTS],
-                       _LAW_INPUT_NAMES, STEP_OUTPUTS)
+    law = controller.control_law(kind, **inputs)
+    law["state_next"] = controller.sampled_update(inputs["state"], law["update_rate"],
+                                                  inputs["parameters"])
+    return ca.Function(f"wmr_{kind}_step", list(inputs.values()),
+                       [law[n] for n in STEP_OUTPUTS], list(inputs), STEP_OUTPUTS)
 
 
 def closed_loop_rk4(kind: str) -> ca.Function:
@@ -142,11 +145,14 @@ def closed_loop_rk4(kind: str) -> ca.Function:
     t, dt = ca.SX.sym("t"), ca.SX.sym("dt")
     gains = vector("controller_parameters", names.CONTROLLER_PARAMETERS)
     world = vector("plant_parameters", names.PLANT_PARAMETERS)
-    size = len(names.PLANT_STATE)
+    layout = JOINT_STATE
 
     def rate(joint, reference):
-        law = controller.control_law(kind, joint[0:3], joint[3:5], reference, joint[size:], gains)
-        return ca.vertcat(plant.plant_rate(joint[:size], law["voltage"], time, world)[0],
+        law = controller.control_law(kind, joint[layout.group("plant.pose")],
+                                     joint[layout.group("plant.velocity")], reference,
+                                     joint[layout.group("controller")], gains)
+        return ca.vertcat(plant.plant_rate(joint[layout.group("plant")], law["voltage"], time,
+                                           world)[0],
                           law["state_rate"])
 
     joint = ca.vertcat(plant_state, state)
@@ -161,7 +167,7 @@ def closed_loop_rk4(kind: str) -> ca.Function:
     return ca.Function(
         f"wmr_{kind}_closed_loop_rk4",
         [plant_state, state, *samples, t, dt, gains, world],
-        [following[:size], following[size:]],
+        [following[layout.group("plant")], following[layout.group("controller")]],
         ["plant_state", "controller_state", "reference_start", "reference_mid",
          "reference_end", "t", "dt", "controller_parameters", "plant_parameters"],
         ["plant_state_next", "controller_state_next"])

@@ -18,7 +18,7 @@ def plant_rate(state, voltage, t, parameters):
     Delta_E tau of (25).
     """
     p = unpack(parameters, names.PLANT_PARAMETERS)
-    velocity = state[3:5]
+    velocity = state[names.PLANT_STATE.group("velocity")]
     wheel_speed = robot.wheel_speeds(velocity, p["wheel_separation"], p["wheel_radius"])
     torque = motor.torque_from_voltage(voltage, wheel_speed, p["armature_resistance"],
                                        p["torque_constant"], p["back_emf_constant"],
@@ -28,7 +28,7 @@ def plant_rate(state, voltage, t, parameters):
                                      p["wheel_separation"], p["wheel_radius"])
     acceleration = ca.mtimes(true_matrix, torque) \
         + robot.disturbance(t, p["disturbance_amplitude"], p["disturbance_frequency"])
-    return ca.vertcat(robot.kinematics(state[2], velocity), acceleration), torque
+    return ca.vertcat(robot.kinematics(state[names.PLANT_STATE.index("theta")], velocity), acceleration), torque
 
 
 def runge_kutta(rate, state, t, dt):

@@ -1,0 +1,327 @@
+"""The one table of every configuration key and every vector entry.
+
+Everything about a parameter is written here once: its name, unit, one-line
+meaning, default per preset, TOML section and key, allowed configuration
+range, guard limit of the generated step, and the position in the vectors
+the CasADi Functions and the generated C exchange.  Derived from it:
+:mod:`model.names` (the vectors), :mod:`model.parameters` (the configuration
+dataclasses, their defaults, ``Config.controller_vector()`` and
+``plant_vector()``), :mod:`model.config` (schema, validation, presets),
+:mod:`model.limits` (guard limits), ``generated/wmr_dimensions.h`` and
+``docs/configuration.md``.
+
+Adding a controller parameter: one :class:`~model.entries.Element` in
+``CONTROLLER_PARAMETERS`` (with its guard and its source) and, if users set it,
+one :class:`~model.entries.Key` in its section; then use it in the law by name
+(``unpack(parameters, names.CONTROLLER_PARAMETERS)["name"]``).  Reordering or
+inserting an element is an ABI change of the generated C (regenerate).
+
+Only plain immutable records are built at import; nothing is computed.
+"""
+
+from __future__ import annotations
+
+from .entries import Element, Key, Range, Section, Source, Vector
+
+__all__ = ["PRESET_NAMES", "CONTROLLERS", "TRAJECTORIES", "SECTIONS",
+           "POSE_LIMIT", "VELOCITY_LIMIT", "ACCELERATION_LIMIT", "STATE_LIMIT", "PARAMETER_LIMIT",
+           "POSE", "VELOCITY", "PLANT_STATE", "REFERENCE", "TRACKING_ERROR", "WHEELS",
+           "CONTROLLER_STATE", "CONTROLLER_PARAMETERS", "PLANT_PARAMETERS",
+           "MOTOR_PARAMETERS", "CSV_COLUMNS", "VECTORS"]
+
+#: Presets, the first is the default (``preset`` key of a TOML file).
+PRESET_NAMES = ("paper", "realistic")
+#: Control laws: the fixed-gain SMC (28) and the adaptive ASMC (30)-(31).
+CONTROLLERS = ("smc", "asmc")
+#: Reference trajectories (``scenario.trajectory``).
+TRAJECTORIES = ("line", "eight", "expression")
+
+# -- guard limits of the generated step's inputs -------------------------
+#: Largest accepted |x|, |y| [m] and |theta| [rad].
+POSE_LIMIT = 1e6
+#: Largest accepted |v| [m/s] and |w| [rad/s], measured or reference.
+VELOCITY_LIMIT = 1e3
+#: Largest accepted |v_r'| [m/s^2] and |w_r'| [rad/s^2].
+ACCELERATION_LIMIT = 1e6
+#: Largest accepted |integral of e_c| and |Gamma_hat|.
+STATE_LIMIT = 1e6
+#: Largest accepted parameter value (every configuration range lies inside).
+PARAMETER_LIMIT = 1e8
+
+_POSE_GUARD = Range(-POSE_LIMIT, POSE_LIMIT)
+_VELOCITY_GUARD = Range(-VELOCITY_LIMIT, VELOCITY_LIMIT)
+_ACCELERATION_GUARD = Range(-ACCELERATION_LIMIT, ACCELERATION_LIMIT)
+_STATE_GUARD = Range(-STATE_LIMIT, STATE_LIMIT)
+#: Parameters the law divides by, or that must be positive for it to make sense.
+_POSITIVE_GUARD = Range(0.0, PARAMETER_LIMIT, low_open=True)
+#: Parameters where 0 switches a feature off.
+_NONNEGATIVE_GUARD = Range(0.0, PARAMETER_LIMIT)
+_SWITCH_GUARD = Range(0.0, 1.0)
+
+# -- configuration ranges ------------------------------------------------
+
+
+def _positive(high: float) -> Range:
+    return Range(0.0, high, low_open=True)
+
+
+def _nonnegative(high: float) -> Range:
+    return Range(0.0, high)
+
+
+# -- the configuration keys, section by section --------------------------
+
+SECTIONS = (
+    Section("robot", "Robot", "Nominal robot, eq. (8)-(11); the controller's E is built from it.", (
+        Key("robot", "mass", "real", "nominal mass m (the controller's model; the plant's "
+            "before plant.mass_scale and the payload)", 5.0, "kg", range=_positive(1e4)),
+        Key("robot", "inertia", "real", "nominal moment of inertia I about the vertical axis",
+            2.5, "kg m^2", range=_positive(1e4)),
+        Key("robot", "wheel_separation", "real", "distance 2R between the wheels", 0.06, "m",
+            range=_positive(100.0), presets={"realistic": 0.30}),
+        Key("robot", "wheel_radius", "real", "wheel radius r", 0.15, "m",
+            range=_positive(10.0), presets={"realistic": 0.03}),
+    )),
+    Section("motor", "Motor", "DC gearmotor of each wheel, eq. (43)-(50).", (
+        Key("motor", "armature_resistance", "real", "armature resistance R_a", 2.18, "ohm",
+            range=_positive(1e4)),
+        Key("motor", "torque_constant", "real", "torque constant k_t", 0.0116, "N m/A",
+            range=_positive(1e3)),
+        Key("motor", "back_emf_constant", "real", "back-EMF constant k_b", 0.0116, "V s/rad",
+            range=_nonnegative(1e3)),
+        Key("motor", "gear_ratio", "real", "gear ratio N (motor turns per wheel turn)", 30.0,
+            range=_positive(1e5)),
+        Key("motor", "voltage_limit", "real", "driver voltage limit V_max; the law clips "
+            "its voltages to +-V_max", 0.0, "V", "0 = no saturation",
+            range=_nonnegative(1e4), presets={"realistic": 12.0}),
+    )),
+    Section("kinematic", "Kinematic", "Kinematic controller gains, eq. (7).", (
+        Key("kinematic", "k1", "real", "gain k1 of x_e in v_c, eq. (7)", 1.0, "1/s",
+            range=_positive(1e4)),
+        Key("kinematic", "k2", "real", "gain k2 of v_r y_e in w_c, eq. (7)", 5.0, "1/m^2",
+            range=_positive(1e4)),
+        Key("kinematic", "k3", "real", "gain k3 of v_r sin(theta_e) in w_c, eq. (7)", 2.0,
+            "1/m", range=_positive(1e4)),
+    )),
+    Section("sliding", "Sliding", "PI sliding surface (14), boundary layer (29), SMC gain (28).", (
+        Key("sliding", "beta", "real", "integral gain beta of the PI surface s = e_c + beta "
+            "int e_c, eq. (14)", 5.0, "1/s", range=_positive(1e4)),
+        Key("sliding", "epsilon", "real", "boundary-layer width eps of sat(s, eps), eq. (29)",
+            0.05, "m/s, rad/s", range=_positive(1e4)),
+        Key("sliding", "switching_gain", "pair", "fixed switching gain K = [K1, K2] of the "
+            "SMC, eq. (28)", (1.0, 1.0), "m/s^2, rad/s^2", range=_positive(1e6)),
+    )),
+    Section("adaptive", "Adaptive", "Adaptive switching gain, eq. (30), (42).", (
+        Key("adaptive", "rho", "pair", "adaptation gains rho of Gamma_hat' = rho s sat(s, eps), "
+            "eq. (30)", (50.0, 50.0), "1/s^2", range=_positive(1e8)),
+        Key("adaptive", "gamma0", "pair", "initial adaptive gain Gamma_hat(0)", (0.0, 0.0),
+            "m/s^2, rad/s^2", range=_nonnegative(1e6)),
+        Key("adaptive", "gamma_max", "pair", "upper bound on Gamma_hat (law (30) alone only "
+            "ever increases it)", (0.0, 0.0), "m/s^2, rad/s^2", "0 = unbounded",
+            range=_nonnegative(1e6), presets={"realistic": (50.0, 50.0)}),
+    )),
+    Section("safety", "Safety", "What a real robot needs and the paper omits (all off = paper law).", (
+        Key("safety", "anti_windup", "bool", "freeze int e_c and Gamma_hat while a voltage "
+            "is clipped (conditional integration)", False, presets={"realistic": True}),
+        Key("safety", "integral_limit", "pair", "bound on |int e_c| of each channel",
+            (0.0, 0.0), "m, rad", "0 = unbounded", range=_nonnegative(1e6),
+            presets={"realistic": (2.0, 2.0)}),
+    )),
+    Section("plant", "Plant", "The true world, as far as it differs from the nominal model.", (
+        Key("plant", "mass_scale", "real", "true m / nominal m (the controller keeps the "
+            "nominal)", 1.0, range=_positive(100.0)),
+        Key("plant", "inertia_scale", "real", "true I / nominal I", 1.0,
+            range=_positive(100.0)),
+    )),
+    Section("reference", "Reference",
+            'User-given reference x_r(t), y_r(t) for ``trajectory = "expression"``.', (
+        Key("reference", "x", "text", "x_r(t) as an expression in t (arithmetic, sin, cos, "
+            "exp, sqrt, pi, ...), used when scenario.trajectory = \"expression\"", "t", "m"),
+        Key("reference", "y", "text", "y_r(t) as an expression in t", "0*t", "m"),
+    )),
+    Section("scenario", "Scenario", "Which run: trajectory, controller, duration, start, "
+            "perturbations.", (
+        Key("scenario", "trajectory", "choice", "reference: the straight line, the Gerono "
+            "eight, or reference.x/reference.y", "eight", choices=TRAJECTORIES),
+        Key("scenario", "controller", "choice", "control law: fixed-gain SMC (28) or adaptive "
+            "ASMC (30)-(31)", "asmc", choices=CONTROLLERS),
+        Key("scenario", "duration", "real", "simulated time; a whole number of controller "
+            "periods", 60.0, "s", range=_positive(1e6),
+            trajectories={"line": 20.0, "eight": 60.0, "expression": 20.0}),
+        Key("scenario", "q0", "triple", "start posture q(0) = [x, y, theta] (v and w start "
+            "at 0)", (-5.0, -1.0, 0.0), "m, m, rad", range=Range(-1e6, 1e6),
+            trajectories={"line": (0.0, 0.0, 0.0), "eight": (-5.0, -1.0, 0.0),
+                          "expression": (0.0, 0.0, 0.0)}),
+        Key("scenario", "disturbance", "bool", "apply the disturbance tau_d", True),
+        Key("scenario", "payload", "bool", "step m and I up by payload_factor at "
+            "payload_time", False),
+        Key("scenario", "disturbance_amplitude", "real", "amplitude a of tau_d = a [sin(f t), "
+            "cos(f t)]", 0.5, "m/s^2, rad/s^2", range=_nonnegative(1e4)),
+        Key("scenario", "disturbance_frequency", "real", "angular frequency f of tau_d", 1.0,
+            "rad/s", range=_nonnegative(1e4)),
+        Key("scenario", "payload_time", "real", "when the payload step happens", 10.0, "s",
+            range=_nonnegative(1e6)),
+        Key("scenario", "payload_factor", "real", "relative payload step of m and I "
+            "(0.5 = +50 %)", 0.5, range=Range(-0.9, 10.0)),
+    )),
+    Section("sim", "Simulation", "Integration settings.", (
+        Key("sim", "dt", "real", "plant RK4 step", 0.001, "s", range=_positive(0.1)),
+        Key("sim", "control_rate", "real", "controller rate; the period must be a whole "
+            "multiple of dt", 0.0, "Hz", "0 = continuous", range=_nonnegative(1e6)),
+    )),
+)
+
+
+def _key(dotted: str, component: int | None = None, **more) -> Source:
+    return Source(dotted, component, **more)
+
+
+# -- the vectors ---------------------------------------------------------
+
+POSE = Vector("POSE", (
+    Element("x", "m", "position x", guard=_POSE_GUARD, initial=_key("scenario.q0", 0)),
+    Element("y", "m", "position y", guard=_POSE_GUARD, initial=_key("scenario.q0", 1)),
+    Element("theta", "rad", "heading theta (unwrapped)", guard=_POSE_GUARD,
+            initial=_key("scenario.q0", 2)),
+), "posture q = [x, y, theta] (2) [m, m, rad]")
+
+VELOCITY = Vector("VELOCITY", (
+    Element("v", "m/s", "forward speed", guard=_VELOCITY_GUARD),
+    Element("w", "rad/s", "turn rate", guard=_VELOCITY_GUARD),
+), "body velocities p = [v, w] [m/s, rad/s]")
+
+PLANT_STATE = Vector("PLANT_STATE", POSE.elements + VELOCITY.elements,
+                     "plant state: pose then velocities",
+                     {"pose": ("x", "theta"), "velocity": ("v", "w")})
+
+REFERENCE = Vector("REFERENCE", (
+    Element("x_r", "m", "reference x", guard=_POSE_GUARD),
+    Element("y_r", "m", "reference y", guard=_POSE_GUARD),
+    Element("theta_r", "rad", "reference heading atan2(y_r', x_r')", guard=_POSE_GUARD),
+    Element("v_r", "m/s", "reference speed", guard=_VELOCITY_GUARD),
+    Element("w_r", "rad/s", "reference turn rate", guard=_VELOCITY_GUARD),
+    Element("v_r_dot", "m/s^2", "d v_r / dt", guard=_ACCELERATION_GUARD),
+    Element("w_r_dot", "rad/s^2", "d w_r / dt", guard=_ACCELERATION_GUARD),
+), "one reference sample (x_r, y_r [m], theta_r [rad], v_r [m/s], w_r [rad/s], "
+   "v_r_dot [m/s^2], w_r_dot [rad/s^2])",
+    {"pose": ("x_r", "theta_r"), "velocity": ("v_r", "w_r"),
+     "acceleration": ("v_r_dot", "w_r_dot")})
+
+TRACKING_ERROR = Vector("TRACKING_ERROR", (
+    Element("x_e", "m", "along-track error"),
+    Element("y_e", "m", "cross-track error"),
+    Element("theta_e", "rad", "heading error"),
+), "tracking error in the robot frame (5) [m, m, rad]")
+
+WHEELS = Vector("WHEELS", (Element("right", doc="right wheel"), Element("left", doc="left wheel")),
+                "per-wheel vectors: right then left")
+
+CONTROLLER_STATE = Vector("CONTROLLER_STATE", (
+    Element("integral_v", "m", "integral of e_v, the velocity part of (14)", guard=_STATE_GUARD),
+    Element("integral_w", "rad", "integral of e_w, the angular part of (14)", guard=_STATE_GUARD),
+    Element("gamma_1", "m/s^2", "adaptive gain estimate Gamma_hat_1 (30); SMC: K1",
+            guard=_STATE_GUARD,
+            initial={"asmc": _key("adaptive.gamma0", 0), "smc": _key("sliding.switching_gain", 0)}),
+    Element("gamma_2", "rad/s^2", "adaptive gain estimate Gamma_hat_2 (30); SMC: K2",
+            guard=_STATE_GUARD,
+            initial={"asmc": _key("adaptive.gamma0", 1), "smc": _key("sliding.switching_gain", 1)}),
+), "controller state z: integral of e_c (14) [m, rad], Gamma_hat (30) [m/s^2, rad/s^2]",
+    {"integral": ("integral_v", "integral_w"), "gamma": ("gamma_1", "gamma_2")})
+
+_MOTOR = (
+    Element("armature_resistance", "ohm", "R_a", guard=_POSITIVE_GUARD,
+            source=_key("motor.armature_resistance")),
+    Element("torque_constant", "N m/A", "k_t", guard=_POSITIVE_GUARD,
+            source=_key("motor.torque_constant")),
+    Element("back_emf_constant", "V s/rad", "k_b", guard=_NONNEGATIVE_GUARD,
+            source=_key("motor.back_emf_constant")),
+    Element("gear_ratio", "-", "N", guard=_POSITIVE_GUARD, source=_key("motor.gear_ratio")),
+)
+_GEOMETRY = (
+    Element("wheel_separation", "m", "2R", guard=_POSITIVE_GUARD,
+            source=_key("robot.wheel_separation")),
+    Element("wheel_radius", "m", "r", guard=_POSITIVE_GUARD, source=_key("robot.wheel_radius")),
+)
+
+CONTROLLER_PARAMETERS = Vector("CONTROLLER_PARAMETERS", (
+    Element("mass", "kg", "nominal m", guard=_POSITIVE_GUARD, source=_key("robot.mass")),
+    Element("inertia", "kg m^2", "nominal I", guard=_POSITIVE_GUARD,
+            source=_key("robot.inertia")),
+    *_GEOMETRY,
+    *_MOTOR,
+    Element("voltage_limit", "V", "V_max", "0 = no saturation", guard=_NONNEGATIVE_GUARD,
+            source=_key("motor.voltage_limit")),
+    Element("k1", "1/s", "kinematic gain (7)", guard=_POSITIVE_GUARD, source=_key("kinematic.k1")),
+    Element("k2", "1/m^2", "kinematic gain (7)", guard=_POSITIVE_GUARD,
+            source=_key("kinematic.k2")),
+    Element("k3", "1/m", "kinematic gain (7)", guard=_POSITIVE_GUARD, source=_key("kinematic.k3")),
+    Element("beta", "1/s", "PI surface gain (14)", guard=_POSITIVE_GUARD,
+            source=_key("sliding.beta")),
+    Element("epsilon", "m/s, rad/s", "boundary layer (29)", guard=_POSITIVE_GUARD,
+            source=_key("sliding.epsilon")),
+    Element("switching_gain_1", "m/s^2", "SMC K1 (28)", guard=_NONNEGATIVE_GUARD,
+            source=_key("sliding.switching_gain", 0)),
+    Element("switching_gain_2", "rad/s^2", "SMC K2 (28)", guard=_NONNEGATIVE_GUARD,
+            source=_key("sliding.switching_gain", 1)),
+    Element("rho_1", "1/s^2", "adaptation gain (30)", guard=_POSITIVE_GUARD,
+            source=_key("adaptive.rho", 0)),
+    Element("rho_2", "1/s^2", "adaptation gain (30)", guard=_POSITIVE_GUARD,
+            source=_key("adaptive.rho", 1)),
+    Element("gamma_max_1", "m/s^2", "bound on gamma_1", "0 = unbounded (paper)",
+            guard=_NONNEGATIVE_GUARD, source=_key("adaptive.gamma_max", 0)),
+    Element("gamma_max_2", "rad/s^2", "bound on gamma_2", "0 = unbounded (paper)",
+            guard=_NONNEGATIVE_GUARD, source=_key("adaptive.gamma_max", 1)),
+    Element("integral_limit_1", "m", "bound on |integral_v|", "0 = unbounded (paper)",
+            guard=_NONNEGATIVE_GUARD, source=_key("safety.integral_limit", 0)),
+    Element("integral_limit_2", "rad", "bound on |integral_w|", "0 = unbounded (paper)",
+            guard=_NONNEGATIVE_GUARD, source=_key("safety.integral_limit", 1)),
+    Element("anti_windup", "", "1 = freeze integral and gamma while V saturates",
+            guard=_SWITCH_GUARD, source=_key("safety.anti_windup")),
+    Element("sample_period", "s", "controller period T_s", "sampled step only",
+            guard=_POSITIVE_GUARD, source=_key("sample_period")),
+), "controller parameters: what the controller knows (units: model/table.py)")
+
+PLANT_PARAMETERS = Vector("PLANT_PARAMETERS", (
+    Element("mass", "kg", "true m before the payload",
+            source=_key("robot.mass", scale="plant.mass_scale")),
+    Element("inertia", "kg m^2", "true I before the payload",
+            source=_key("robot.inertia", scale="plant.inertia_scale")),
+    *_GEOMETRY,
+    *_MOTOR,
+    Element("disturbance_amplitude", "m/s^2, rad/s^2", "tau_d amplitude",
+            source=_key("scenario.disturbance_amplitude", when="scenario.disturbance")),
+    Element("disturbance_frequency", "rad/s", "tau_d angular frequency",
+            source=_key("scenario.disturbance_frequency")),
+    Element("payload_time", "s", "when m and I step up", source=_key("scenario.payload_time")),
+    Element("payload_factor", "", "relative step of m and I (0.5 = +50 %)",
+            source=_key("scenario.payload_factor", when="scenario.payload")),
+), "plant parameters: what the simulated world is (units: model/table.py)")
+
+MOTOR_PARAMETERS = Vector("MOTOR_PARAMETERS", _MOTOR, "motor constants of (48)")
+
+CSV_COLUMNS = Vector("CSV_COLUMNS", (
+    Element("t", "s", "time"),
+    *POSE.elements,
+    *VELOCITY.elements,
+    *REFERENCE.elements[REFERENCE.slice("x_r", "y_r")],
+    Element("theta_r", "rad", "reference heading, continuous (a jump of more than pi "
+            "between samples is undone by a whole turn)"),
+    *REFERENCE.elements[REFERENCE.group("velocity")],
+    *TRACKING_ERROR.elements[TRACKING_ERROR.slice("x_e", "y_e")],
+    Element("theta_e", "rad", "heading error, wrapped to (-pi, pi]"),
+    Element("e_v", "m/s", "velocity error e_c (12), forward"),
+    Element("e_w", "rad/s", "velocity error e_c (12), turn"),
+    Element("s1", "m/s", "sliding surface s (14), forward"),
+    Element("s2", "rad/s", "sliding surface s (14), turn"),
+    Element("gamma1", "m/s^2", "Gamma_hat_1 (30); SMC: K1"),
+    Element("gamma2", "rad/s^2", "Gamma_hat_2 (30); SMC: K2"),
+    Element("tau_r", "N m", "right wheel torque delivered"),
+    Element("tau_l", "N m", "left wheel torque delivered"),
+    Element("volt_r", "V", "right motor voltage"),
+    Element("volt_l", "V", "left motor voltage"),
+), "simulation CSV columns (public contract, this order)")
+
+#: Every vector by its name in :mod:`model.names`.
+VECTORS = {vector.label: vector for vector in (
+    POSE, VELOCITY, PLANT_STATE, REFERENCE, TRACKING_ERROR, WHEELS, CONTROLLER_STATE,
+    CONTROLLER_PARAMETERS, PLANT_PARAMETERS, MOTOR_PARAMETERS, CSV_COLUMNS)}
