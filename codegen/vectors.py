@@ -76,9 +76,11 @@ def _sample(name: str, size: int, rng, presets) -> np.ndarray:
         values[names.PLANT_PARAMETERS.index("payload_factor")] = rng.choice([0.0, 0.5])
         return values
     if name == "plant_state":
-        return np.concatenate([_sample("pose", 3, rng, presets), _sample("velocity", 2, rng, presets)])
+        return np.concatenate([_sample("pose", len(names.POSE), rng, presets),
+                               _sample("velocity", len(names.VELOCITY), rng, presets)])
     if name == "motor":
-        return _perturbed(plant_vector[4:8], names.MOTOR_PARAMETERS, rng)
+        motor = [plant_vector[names.PLANT_PARAMETERS.index(n)] for n in names.MOTOR_PARAMETERS]
+        return _perturbed(motor, names.MOTOR_PARAMETERS, rng)
     if name in ("torque",):
         return uniform(-5, 5, size)
     if name in ("voltage",):

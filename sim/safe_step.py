@@ -95,9 +95,9 @@ class SafeStep:
         ----------
         pose : (3,) measured [x, y, theta] [m, m, rad]
         velocity : (2,) measured [v, w] [m/s, rad/s]
-        reference : (7,) in the order of :data:`model.names.REFERENCE`
-        state : (4,) z_k in the order of :data:`model.names.CONTROLLER_STATE`
-        parameters : (24,) in the order of :data:`model.names.CONTROLLER_PARAMETERS`
+        reference : (n,) in the order of :data:`model.names.REFERENCE`
+        state : (n,) z_k in the order of :data:`model.names.CONTROLLER_STATE`
+        parameters : (n,) in the order of :data:`model.names.CONTROLLER_PARAMETERS`
         """
         values = {label: self._column(label, value) for label, value in
                   zip(INPUT_NAMES, (pose, velocity, reference, state, parameters))}

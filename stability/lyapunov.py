@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import casadi as ca
 
 from wmr_asmc.model import controller, names, plant, robot, tracking
+from wmr_asmc.model.entries import join
 from wmr_asmc.model.parameters import Config
 from wmr_asmc.model.symbols import unpack
 
@@ -33,8 +34,12 @@ VARIABLES = ["x_e", "y_e", "theta_e", "e_v", "e_w", "s1", "s2", "gamma1", "gamma
 
 #: Joint state X of the closed loop: robot pose and velocity, reference pose and
 #: velocity, controller state (integral of e_c, Gamma_hat).
-JOINT_STATE = (names.PLANT_STATE + ["x_r", "y_r", "theta_r", "v_r", "w_r"]
-               + names.CONTROLLER_STATE)
+#: Groups: ``plant.pose``, ``plant.velocity``, ``reference.pose``,
+#: ``reference.velocity``, ``controller.integral``, ``controller.gamma``.
+JOINT_STATE = join("JOINT_STATE", "robot, reference pose and velocity, controller state",
+                   plant=names.PLANT_STATE,
+                   reference=names.REFERENCE.part("REFERENCE_STATE", "x_r", "w_r"),
+                   controller=names.CONTROLLER_STATE)
 
 
 def candidate_v1(pose, reference_pose, k2):
@@ -65,7 +70,8 @@ def joint_state(xi: dict, gains: dict, integral_free: bool = True) -> ca.SX:
     commanded = controller.kinematic_velocity(error, reference_velocity,
                                               gains["k1"], gains["k2"], gains["k3"])
     integral = (surface - velocity_error) / gains["beta"]
-    return ca.vertcat(ca.SX.zeros(3), commanded - velocity_error, error, reference_velocity,
+    return ca.vertcat(ca.SX.zeros(len(names.POSE)), commanded - velocity_error, error,
+                      reference_velocity,
                       integral, xi["gamma1"], xi["gamma2"])
 
 
@@ -132,23 +138,29 @@ def build(config: Config, kind: str, mass_scale: float = 1.0, inertia_scale: flo
     world = ca.DM(world_parameters(config, mass_scale, inertia_scale))
 
     state = ca.SX.sym("X", len(JOINT_STATE))
-    pose, velocity = state[0:3], state[3:5]
-    reference_pose, reference_velocity = state[5:8], state[8:10]
+    pose = state[JOINT_STATE.group("plant.pose")]
+    velocity = state[JOINT_STATE.group("plant.velocity")]
+    reference_pose = state[JOINT_STATE.group("reference.pose")]
+    reference_velocity = state[JOINT_STATE.group("reference.velocity")]
     reference_acceleration = ca.vertcat(xi["v_r_dot"], xi["w_r_dot"])
-    controller_state = state[10:14]
+    controller_state = state[JOINT_STATE.group("controller")]
     law = controller.control_law(kind, pose, velocity,
                                  ca.vertcat(reference_pose, reference_velocity,
                                             reference_acceleration),
                                  controller_state, ca.SX(parameters))
-    plant_rate, _ = plant.plant_rate(state[0:5], law["voltage"], 0, ca.SX(world))
+    plant_rate, _ = plant.plant_rate(state[JOINT_STATE.group("plant")], law["voltage"], 0,
+                                     ca.SX(world))
     delta = ca.vertcat(xi["delta1"], xi["delta2"])
-    field = ca.vertcat(plant_rate[0:3], plant_rate[3:5] + delta,
-                       robot.kinematics(reference_pose[2], reference_velocity),
+    field = ca.vertcat(plant_rate[names.PLANT_STATE.group("pose")],
+                       plant_rate[names.PLANT_STATE.group("velocity")] + delta,
+                       robot.kinematics(reference_pose[names.POSE.index("theta")],
+                                        reference_velocity),
                        reference_acceleration, law["state_rate"])
     rho = ca.vertcat(gains["rho_1"], gains["rho_2"])
     return Model(
         xi=xi_symbol, gamma_star=gamma_star, state=state, field=field,
         point=joint_state(xi, gains, integral_free),
         v1=candidate_v1(pose, reference_pose, gains["k2"]),
-        v2=candidate_v2(law["surface"], controller_state[2:4], gamma_star, rho),
+        v2=candidate_v2(law["surface"], controller_state[names.CONTROLLER_STATE.group("gamma")],
+                        gamma_star, rho),
         surface=law["surface"])

@@ -63,21 +63,27 @@ def value(config: Config, claim: str, point: dict, gamma_star) -> float:
     acceleration = ca.DM([point["v_r_dot"], point["w_r_dot"]])
     delta = np.array([point["delta1"], point["delta2"]])
 
+    layout = lyapunov.JOINT_STATE
+    plant_pose, plant_velocity = names.PLANT_STATE.group("pose"), names.PLANT_STATE.group("velocity")
+
     def outputs(x):
-        reference = ca.vertcat(ca.DM(x[5:10]), acceleration)
-        result = law(x[0:3], x[3:5], reference, x[10:14], parameters)
+        reference = ca.vertcat(ca.DM(x[layout.group("reference")]), acceleration)
+        result = law(x[layout.group("plant.pose")], x[layout.group("plant.velocity")], reference,
+                     x[layout.group("controller")], parameters)
         return dict(zip(functions.LAW_OUTPUTS, result))
 
     def field(x):
         out = outputs(x)
-        rate = np.asarray(plant_ode(x[0:5], out["voltage"], 0, world)[0]).ravel()
-        reference_rate = np.asarray(kinematics(x[5:8], x[8:10])).ravel()
-        return np.concatenate([rate[0:3], rate[3:5] + delta, reference_rate,
+        rate = np.asarray(plant_ode(x[layout.group("plant")], out["voltage"], 0, world)[0]).ravel()
+        reference_rate = np.asarray(kinematics(x[layout.group("reference.pose")],
+                                               x[layout.group("reference.velocity")])).ravel()
+        return np.concatenate([rate[plant_pose], rate[plant_velocity] + delta, reference_rate,
                                np.asarray(acceleration).ravel(),
                                np.asarray(out["state_rate"]).ravel()])
 
     def v1(x):
-        error = np.asarray(tracking_error(x[0:3], x[5:8])).ravel()
+        error = np.asarray(tracking_error(x[layout.group("plant.pose")],
+                                          x[layout.group("reference.pose")])).ravel()
         return 0.5 * (error[0]**2 + error[1]**2) + (1 - np.cos(error[2])) / gains["k2"]
 
     def surface(x):
@@ -85,7 +91,7 @@ def value(config: Config, claim: str, point: dict, gamma_star) -> float:
 
     def v2(x):
         s = surface(x)
-        mismatch = x[12:14] - np.asarray(gamma_star, float)
+        mismatch = x[layout.group("controller.gamma")] - np.asarray(gamma_star, float)
         rho = np.array([gains["rho_1"], gains["rho_2"]])
         return 0.5 * s @ s + 0.5 * np.sum(mismatch**2 / rho)
 

@@ -65,17 +65,20 @@ def _jacobians(config: Config) -> ca.Function:
     kind = config.scenario.controller
     sample = np.asarray(reference.line()(0.0)).ravel()
     plant_state = ca.SX.sym("x", PLANT_SIZE)
-    integral, gamma = ca.SX.sym("z", 2), ca.SX.sym("gamma", 2)
-    voltage = ca.SX.sym("u", 2)
-    law = controller.control_law(kind, plant_state[0:3], plant_state[3:5], ca.DM(sample),
+    state = names.CONTROLLER_STATE
+    integral = ca.SX.sym("z", len(state[state.group("integral")]))
+    gamma = ca.SX.sym("gamma", len(state[state.group("gamma")]))
+    voltage = ca.SX.sym("u", len(names.WHEELS))
+    law = controller.control_law(kind, plant_state[names.PLANT_STATE.group("pose")],
+                                 plant_state[names.PLANT_STATE.group("velocity")], ca.DM(sample),
                                  ca.vertcat(integral, gamma), ca.DM(claim_parameters(config)))
     world = config.with_values(scenario={"disturbance": False, "payload": False}).plant_vector()
     rate, _ = plant.plant_rate(plant_state, voltage, 0.0, ca.DM(world))
     return ca.Function("jacobians", [plant_state, integral, voltage, gamma], [
         ca.jacobian(rate, plant_state), ca.jacobian(rate, voltage),
         ca.jacobian(law["voltage"], plant_state), ca.jacobian(law["voltage"], integral),
-        ca.jacobian(law["state_rate"][0:2], plant_state),
-        ca.jacobian(law["state_rate"][0:2], integral), law["voltage"]])
+        ca.jacobian(law["state_rate"][state.group("integral")], plant_state),
+        ca.jacobian(law["state_rate"][state.group("integral")], integral), law["voltage"]])
 
 
 def linearise(config: Config, gamma=None) -> Linearisation:
@@ -89,7 +92,8 @@ def linearise(config: Config, gamma=None) -> Linearisation:
     gamma = tuple(held_gain(config)[0] if gamma is None else gamma)
     jacobians = _jacobians(config)
     sample = np.asarray(reference.line()(0.0)).ravel()
-    nominal = np.concatenate([sample[0:3], sample[3:5]])
+    nominal = np.concatenate([sample[names.REFERENCE.group("pose")],
+                              sample[names.REFERENCE.group("velocity")]])
     nominal_voltage = np.asarray(jacobians(nominal, [0, 0], [0, 0], gamma)[-1]).ravel()
     A, B, C, D, G, H, _ = (np.asarray(m) for m in
                            jacobians(nominal, [0, 0], nominal_voltage, gamma))

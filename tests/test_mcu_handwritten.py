@@ -194,8 +194,10 @@ def injected_rows(row, parameters):
     both[0], both[30] = 2e6, np.nan  # out of range and NaN: NaN decides
     cases.append(both)
     overflow = base.copy()           # every input in range, v / r overflows float
-    overflow[3] = 1e3
-    overflow[16 + names.CONTROLLER_PARAMETERS.index("wheel_radius")] = 1e-37
+    offsets = np.cumsum([0] + [len(limits.INPUT_VECTORS[n]) for n in limits.INPUT_NAMES])
+    start = dict(zip(limits.INPUT_NAMES, offsets))
+    overflow[start["velocity"] + names.VELOCITY.index("v")] = 1e3
+    overflow[start["parameters"] + names.CONTROLLER_PARAMETERS.index("wheel_radius")] = 1e-37
     cases.append(overflow)
     cases = np.array(cases, np.float32)
     return cases[:, :16], cases[:, 16:]

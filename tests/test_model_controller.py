@@ -7,7 +7,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from wmr_asmc.model import config, controller, functions
+from wmr_asmc.model import config, controller, functions, names
 
 #: Finite-difference step = simulation step [s].  The central difference has
 #: truncation error h^2/6 |v_c'''|; after the reaching phase |v_c'''| stays below
@@ -98,7 +98,9 @@ def test_model_controller_law_matches_numpy_transcription(numpy_baseline, kind, 
     saturated_points = 0
     for plant_state, reference, state in _law_points(300, seed=5):
         outputs = dict(zip(functions.LAW_OUTPUTS,
-                           law(plant_state[:3], plant_state[3:], reference, state, parameters)))
+                           law(plant_state[names.PLANT_STATE.group("pose")],
+                               plant_state[names.PLANT_STATE.group("velocity")],
+                               reference, state, parameters)))
         voltage, state_rate = numpy_baseline.control(gains, plant_state, reference, state)
         scale = 1.0 + np.abs(voltage).max()
         assert np.max(np.abs(np.asarray(outputs["voltage"]).ravel() - voltage)) <= 1e-12 * scale

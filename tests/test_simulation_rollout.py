@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wmr_asmc.model import config
+from wmr_asmc.model import config, names
 from wmr_asmc.sim import simulate as simulation
 
 
@@ -22,7 +22,7 @@ def test_simulation_rollout_final_state_is_last_row_across_chunks(simulated, ext
     assert np.allclose(table["t"], np.arange(samples) * dt, rtol=0, atol=1e-12)
     last = np.array([table[n][-1] for n in ("x", "y", "theta", "v", "w")])
     assert np.array_equal(run.final_plant_state, last)
-    assert np.array_equal(run.final_controller_state[2:], [table["gamma1"][-1],
+    assert np.array_equal(run.final_controller_state[names.CONTROLLER_STATE.group("gamma")], [table["gamma1"][-1],
                                                            table["gamma2"][-1]])
 
 
