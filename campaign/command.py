@@ -40,7 +40,7 @@ def _seed(text: str) -> int:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", type=Path, required=True,
-                        help="TOML scenario file (spec section 8): the nominal world")
+                        help="TOML scenario file, the nominal world (keys: docs/configuration.md)")
     parser.add_argument("--runs", type=positive_int, default=1000,
                         help="sampled parameter sets, each run with SMC and ASMC (default 1000)")
     parser.add_argument("--seed", type=_seed, default=0, help="campaign seed (default 0)")

@@ -1,4 +1,4 @@
-"""Reference trajectories from symbolic x_r(t), y_r(t) (spec section 3).
+"""Reference trajectories from symbolic x_r(t), y_r(t) (docs/model.md, "Reference and tracking error").
 
 Heading, velocities and their derivatives come from CasADi differentiating the
 position in t, so a user-given trajectory gets exactly the same treatment as
@@ -43,7 +43,7 @@ def from_position(name: str, t: ca.SX, x_r: ca.SX, y_r: ca.SX) -> ca.Function:
 
 
 def line(name: str = "wmr_reference_line") -> ca.Function:
-    """Straight line of spec section 6, given directly (theta_r, v_r, w_r constant)."""
+    """Straight line of docs/model.md, given directly (theta_r, v_r, w_r constant)."""
     t = ca.SX.sym("t")
     sample = ca.vertcat(LINE["x0"] + 0 * t, LINE["speed"] * t, LINE["heading"],
                         LINE["speed"], 0, 0, 0)
@@ -51,7 +51,7 @@ def line(name: str = "wmr_reference_line") -> ca.Function:
 
 
 def eight(name: str = "wmr_reference_eight") -> ca.Function:
-    """Gerono lemniscate x_r = A sin(W t), y_r = A sin(W t) cos(W t) (spec section 6)."""
+    """Gerono lemniscate x_r = A sin(W t), y_r = A sin(W t) cos(W t) (docs/model.md)."""
     t = ca.SX.sym("t")
     phase = EIGHT["rate"] * t
     amplitude = EIGHT["amplitude"]

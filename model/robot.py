@@ -40,7 +40,7 @@ def input_matrix_inverse(mass, inertia, wheel_separation, wheel_radius) -> ca.SX
 
 
 def disturbance(t: ca.SX, amplitude, frequency) -> ca.SX:
-    """tau_d(t) = a [sin(f t), cos(f t)] in acceleration units [m/s^2, rad/s^2] (spec 6)."""
+    """tau_d(t) = a [sin(f t), cos(f t)] in acceleration units [m/s^2, rad/s^2] (docs/model.md)."""
     return amplitude * ca.vertcat(ca.sin(frequency * t), ca.cos(frequency * t))
 
 

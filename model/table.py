@@ -134,7 +134,7 @@ SECTIONS = (
             range=_positive(100.0)),
     )),
     Section("reference", "Reference",
-            'User-given reference x_r(t), y_r(t) for ``trajectory = "expression"``.', (
+            'User-given reference x_r(t), y_r(t), used when scenario.trajectory = "expression".', (
         Key("reference", "x", "text", "x_r(t) as an expression in t (arithmetic, sin, cos, "
             "exp, sqrt, pi, ...), used when scenario.trajectory = \"expression\"", "t", "m"),
         Key("reference", "y", "text", "y_r(t) as an expression in t", "0*t", "m"),

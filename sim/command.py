@@ -20,7 +20,7 @@ __all__ = ["add_arguments", "run", "resolve_config"]
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     source = parser.add_mutually_exclusive_group(required=True)
-    source.add_argument("--config", type=Path, help="TOML scenario file (spec section 8)")
+    source.add_argument("--config", type=Path, help="TOML scenario file (keys: docs/configuration.md)")
     source.add_argument("--scenario", choices=sorted(configuration.SCENARIOS),
                         help="a named scenario")
     parser.add_argument("--controller", choices=CONTROLLERS,

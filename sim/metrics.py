@@ -1,4 +1,4 @@
-"""Tracking metrics of eq. (51) and a real chattering measure (spec section 7)."""
+"""Tracking metrics of eq. (51) and a real chattering measure (docs/model.md, "Metrics")."""
 
 from __future__ import annotations
 
