@@ -37,8 +37,9 @@ def test_docs_configuration_rows_match_the_loader():
                         if line.startswith(f"| `{section}.{name}` |")), None)
             assert row is not None, f"{section}.{name} missing from the reference"
             if field.kind in ("real", "pair", "triple"):
-                shown = re.search(r"[\[(][^|]*[\])] \|$", row).group(0)[:-2]
-                assert shown in field.describe(), (row, field.describe())
+                allowed = row.rstrip(" |").split(" | ")[-1]
+                shown = re.search(r"[\[(]-?[0-9.e+]+, [0-9.e+]+[\])]", allowed)
+                assert shown and shown.group(0) in field.describe(), (row, field.describe())
     for preset in table.PRESET_NAMES:
         assert f"| {preset} " in text or f" {preset} |" in text
 
