@@ -33,8 +33,9 @@ def test_docs_configuration_rows_match_the_loader():
     text = configuration_reference()
     for section, (_, fields) in config.SCHEMA.items():
         for name, field in fields.items():
-            row = next((line for line in text.splitlines()
-                        if line.startswith(f"| `{section}.{name}` |")), None)
+            rows = [line for line in text.splitlines()
+                    if line.startswith(f"| `{section}.{name}` |")]
+            row = rows[-1] if rows else None      # the "Keys" table comes last
             assert row is not None, f"{section}.{name} missing from the reference"
             if field.kind in ("real", "pair", "triple"):
                 allowed = row.rstrip(" |").split(" | ")[-1]
