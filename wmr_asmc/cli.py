@@ -18,7 +18,21 @@ VERBS = {
     "table1": ("wmr_asmc.sim.table1", "reproduce the paper's Table 1 beside its numbers"),
     "check": ("wmr_asmc.stability.command", "check the paper's Lyapunov claims and the sampled-data limit"),
     "sweep": ("wmr_asmc.campaign.command", "Monte Carlo campaign over parameter uncertainty"),
+    "config": ("wmr_asmc.config_command", "print the effective configuration as TOML"),
 }
+
+
+class _Version(argparse.Action):
+    """``--version``: computed only when asked (it hashes generated/)."""
+
+    def __init__(self, option_strings, dest, **kwargs):
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from .version import version_text
+
+        print(version_text())
+        parser.exit()
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -26,6 +40,8 @@ def main(argv: list[str] | None = None) -> int:
         prog="wmr-asmc",
         description="Adaptive PI sliding-mode control of a wheeled mobile robot: "
                     "simulate, reproduce Table 1, check stability, run campaigns.")
+    parser.add_argument("--version", action=_Version,
+                        help="print the package, CasADi and generated-code versions and exit")
     verbs = parser.add_subparsers(dest="verb", required=True, metavar="VERB")
     modules = {}
     chosen = (argv if argv is not None else sys.argv[1:])[:1]
