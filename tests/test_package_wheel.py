@@ -94,3 +94,19 @@ def test_package_wheel_runs_sweep_on_the_c_simulator(installed):
     assert all(float(row["finite"]) == 1 for row in rows if row["controller"] == "smc")
     # Compiled into the cache, never into the installed package.
     assert any((Path(installed[2]["WMR_ASMC_CACHE"])).rglob("*"))
+
+
+def test_package_wheel_version_and_config_show(installed):
+    done = _run(installed, "--version")
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    import tomllib
+    project = tomllib.loads((REPOSITORY / "pyproject.toml").read_text())["project"]
+    assert lines[0] == f"wmr-asmc {project['version']}" and lines[1].startswith("CasADi ")
+    # the installed generated/ is the checkout's, so the hash is the same
+    from wmr_asmc import version
+    assert lines[2].startswith(f"generated code sha256 {version.generated_hash()} ")
+    done = _run(installed, "config", "--show", "--scenario", "eight-realistic")
+    assert done.returncode == 0, done.stderr
+    from wmr_asmc.model import config
+    assert config.from_toml(done.stdout) == config.scenario("eight-realistic")
