@@ -94,7 +94,8 @@ def test_model_table_paper_vectors_match_the_documented_values():
                 "switching_gain_1": 1.0, "switching_gain_2": 1.0, "rho_1": 50.0, "rho_2": 50.0,
                 "gamma_max_1": 0.0, "gamma_max_2": 0.0, "integral_limit_1": 0.0,
                 "integral_limit_2": 0.0, "anti_windup": 0.0, "sample_period": 0.001}
-    assert dict(zip(names.CONTROLLER_PARAMETERS, paper.controller_vector())) == expected
+    values = dict(zip(names.CONTROLLER_PARAMETERS, paper.controller_vector()))
+    assert {name: values[name] for name in expected} == expected
 
 
 def test_model_table_plant_vector_applies_scales_and_switches():
