@@ -20,7 +20,7 @@ from __future__ import annotations
 import casadi as ca
 
 from . import motor, names, robot, tracking
-from .symbols import unpack
+from .symbols import unpack, vector
 from .table import CONTROLLERS
 
 __all__ = ["kinematic_velocity", "kinematic_velocity_rate", "saturation", "control_law",
@@ -48,8 +48,8 @@ def kinematic_velocity_rate(error, velocity, reference_velocity, reference_accel
     rule through (5); using it avoids differentiating the rotation of (5) and
     so the redundant trigonometry that would bring into the generated C.
     """
-    error_symbol = ca.SX.sym("q_e", 3)
-    reference_symbol = ca.SX.sym("p_r", 2)
+    error_symbol = vector("q_e", names.TRACKING_ERROR)
+    reference_symbol = vector("p_r", names.VELOCITY)
     commanded = kinematic_velocity(error_symbol, reference_symbol, k1, k2, k3)
     arguments = ca.vertcat(error_symbol, reference_symbol)
     direction = ca.vertcat(
@@ -116,7 +116,7 @@ def control_law(kind: str, pose, velocity, reference, state, parameters) -> dict
         gamma_rate = ca.vertcat(p["rho_1"], p["rho_2"]) * surface * switching  # (30)
     else:
         gain = ca.vertcat(p["switching_gain_1"], p["switching_gain_2"])       # (28)
-        gamma_rate = ca.SX.zeros(2)
+        gamma_rate = ca.SX.zeros(gamma.numel())
     inverse = robot.input_matrix_inverse(p["mass"], p["inertia"], p["wheel_separation"],
                                          p["wheel_radius"])
     torque = ca.mtimes(inverse, commanded_rate + p["beta"] * velocity_error + gain * switching)

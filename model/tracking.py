@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import casadi as ca
 
-from . import robot
+from . import names, robot
+from .symbols import vector
 
 __all__ = ["tracking_error", "error_dynamics", "error_dynamics_closed_form", "wrap_angle"]
 
@@ -28,8 +29,8 @@ def error_dynamics(pose, velocity, reference_pose, reference_velocity) -> ca.SX:
     """q_e_dot by the chain rule through (5), with q_dot = S(theta) p (2) and
     q_r_dot = S(theta_r) p_r (4).  Equal to :func:`error_dynamics_closed_form`
     (tested); expressed in q, q_r, p, p_r."""
-    pose_symbol = ca.SX.sym("q", 3)
-    reference_symbol = ca.SX.sym("q_r", 3)
+    pose_symbol = vector("q", names.POSE)
+    reference_symbol = vector("q_r", names.POSE)
     error = tracking_error(pose_symbol, reference_symbol)
     rate = ca.jtimes(error, pose_symbol, robot.kinematics(pose_symbol[2], velocity)) \
         + ca.jtimes(error, reference_symbol,

@@ -17,6 +17,8 @@ from wmr_asmc.codegen import vectors
 from wmr_asmc.model import config, functions, names, reference
 from wmr_asmc.sim.safe_step import SafeStep, Status
 
+from helpers.records import split_fields
+
 MAIN = build.CHECK_PROGRAMS / "check_controller_api.c"
 TOLERANCE = {"double": vectors.DOUBLE_TOLERANCE, "float": vectors.FLOAT_TOLERANCE}
 
@@ -41,12 +43,10 @@ def run(binary, lines) -> list[dict]:
     results = []
     for text in done.stdout.splitlines():
         words = text.split()
-        numbers = np.array([float(w) for w in words[2:]])
-        results.append({"init": int(words[0]), "step": int(words[1]),
-                        "torque": numbers[0:2], "voltage": numbers[2:4],
-                        "surface": numbers[4:6], "velocity_error": numbers[6:8],
-                        "tracking_error": numbers[8:11], "saturated": numbers[11],
-                        "state": numbers[12:16], "unchanged": numbers[16] == 1})
+        init, step, *rest = words
+        fields, (unchanged,) = split_fields(np.array([float(w) for w in rest]))
+        results.append({"init": int(init), "step": int(step), **fields,
+                        "unchanged": unchanged == 1})
     return results
 
 

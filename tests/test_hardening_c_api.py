@@ -17,6 +17,8 @@ import pytest
 from wmr_asmc.model import config, names, reference
 from wmr_asmc.sim.safe_step import INPUT_LIMITS, INPUT_NAMES, SafeStep, Status
 
+from helpers.records import split_fields
+
 REPOSITORY = Path(__file__).resolve().parent.parent
 GENERATED = REPOSITORY / "generated"
 SOURCES = ["wmr_asmc_controller.c", "wmr_smc_controller.c", "wmr_controller.c",
@@ -75,16 +77,14 @@ def run(binary: Path, lines: list[str]) -> list[dict]:
     assert done.stderr == ""
     parsed = []
     for text in done.stdout.splitlines():
-        words = text.split()
-        reals = [float.fromhex(w) if "x" in w else float(w) for w in words[2:15]]
+        init_status, status, *rest = text.split()
+        reals = np.array([float.fromhex(w) if "x" in w else float(w) for w in rest])
+        fields, (unchanged,) = split_fields(reals)
         parsed.append({
-            "init_status": int(words[0]), "status": int(words[1]),
-            "torque": np.array(reals[0:2]), "voltage": np.array(reals[2:4]),
-            "surface": np.array(reals[4:6]), "velocity_error": np.array(reals[6:8]),
-            "tracking_error": np.array(reals[8:11]), "saturated": int(words[13]),
-            "state_after": np.array([float.fromhex(w) if "x" in w else float(w)
-                                     for w in words[14:18]]),
-            "state_unchanged": int(words[18]),
+            "init_status": int(init_status), "status": int(status),
+            **{name: value for name, value in fields.items() if name != "state"},
+            "saturated": int(fields["saturated"]), "state_after": fields["state"],
+            "state_unchanged": int(unchanged),
         })
     assert len(parsed) == len(lines)
     return parsed
