@@ -156,9 +156,10 @@ def _controller_edges(function: ca.Function, kind: str) -> list[list[np.ndarray]
                     rows.append(row_for(pose, velocity, reference, state, gains, world))
         # At rest on a standing reference: every rate zero.
         rest_reference = np.array([0.5, 0.1, 0.6, 0.0, 0.0, 0.0, 0.0])
-        rows.append(row_for(np.array([0.5, 0.1, 0.6]), np.zeros(len(names.VELOCITY)), rest_reference,
+        at_rest = np.zeros(len(names.VELOCITY))
+        rows.append(row_for(np.array([0.5, 0.1, 0.6]), at_rest, rest_reference,
                             np.array([0.0, 0.0, 2.0, 2.0]), gains, world))
-        rows.append(row_for(pose, np.zeros(len(names.VELOCITY)), reference, base_state, gains, world))
+        rows.append(row_for(pose, at_rest, reference, base_state, gains, world))
     # Saturation: a large error demands far more than V_max, with and without anti-windup,
     # and with the integral and Gamma_hat at their bounds.
     for anti_windup in (0.0, 1.0):

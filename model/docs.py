@@ -46,6 +46,11 @@ channel (w, rad/s-based units).
 """
 
 
+def _row(cells) -> str:
+    """One Markdown table row; a ``|`` inside a cell is escaped."""
+    return "| " + " | ".join(str(cell).replace("|", "\\|") for cell in cells) + " |"
+
+
 def _text(value) -> str:
     return f"`{value_text(value)}`"
 
@@ -87,7 +92,7 @@ def _keys_section() -> list[str]:
         for key in section.keys:
             cells = [f"`{key.dotted}`", key.unit or "–", _meaning(key), *_defaults(key),
                      _range(key)]
-            lines.append("| " + " | ".join(cell.replace("|", "\\|") for cell in cells) + " |")
+            lines.append(_row(cells))
         lines.append("")
     return lines
 
@@ -102,7 +107,7 @@ def _presets_section() -> list[str]:
         for key in section.keys:
             values = [key.default_for(p) for p in table.PRESET_NAMES]
             if any(value != values[0] for value in values):
-                lines.append(f"| `{key.dotted}` | " + " | ".join(_text(v) for v in values) + " |")
+                lines.append(_row([f"`{key.dotted}`", *(_text(v) for v in values)]))
     lines += ["", "`paper` is the paper's law exactly (no saturation, no bounds, no "
               "anti-windup) on the robot as printed; `realistic` is a 12 V, 30:1 gearmotor "
               "robot with every safety feature on.", ""]
@@ -120,7 +125,7 @@ def _scenarios_section() -> list[str]:
                              for key, value in values.items()]
             else:
                 settings.append(f"`{section} = {value_text(values)}`")
-        lines.append(f"| `{name}` | " + ", ".join(settings) + " |")
+        lines.append(_row([f"`{name}`", ", ".join(settings)]))
     lines.append("")
     return lines
 
@@ -155,7 +160,7 @@ def _vector_section(vector: Vector, with_source: bool) -> list[str]:
         if with_source:
             cells.append(_source(element))
         cells.append(_guard(element))
-        lines.append("| " + " | ".join(cell.replace("|", "\\|") for cell in cells) + " |")
+        lines.append(_row(cells))
     lines.append("")
     return lines
 
@@ -176,7 +181,7 @@ def _vectors_section() -> list[str]:
               "`wmr-asmc simulate` writes one row per plant step, columns in this order "
               "(a public contract):", "", "| column | unit | meaning |", "|---|---|---|"]
     for element in table.CSV_COLUMNS.elements:
-        lines.append(f"| `{element.name}` | {element.unit or '–'} | {element.doc} |")
+        lines.append(_row([f"`{element.name}`", element.unit or "–", element.doc]))
     lines.append("")
     return lines
 

@@ -28,7 +28,8 @@ def plant_rate(state, voltage, t, parameters):
                                      p["wheel_separation"], p["wheel_radius"])
     acceleration = ca.mtimes(true_matrix, torque) \
         + robot.disturbance(t, p["disturbance_amplitude"], p["disturbance_frequency"])
-    return ca.vertcat(robot.kinematics(state[names.PLANT_STATE.index("theta")], velocity), acceleration), torque
+    heading = state[names.PLANT_STATE.index("theta")]
+    return ca.vertcat(robot.kinematics(heading, velocity), acceleration), torque
 
 
 def runge_kutta(rate, state, t, dt):

@@ -120,7 +120,8 @@ SECTIONS = (
             "ever increases it)", (0.0, 0.0), "m/s^2, rad/s^2", "0 = unbounded",
             range=_nonnegative(1e6), presets={"realistic": (50.0, 50.0)}),
     )),
-    Section("safety", "Safety", "What a real robot needs and the paper omits (all off = paper law).", (
+    Section("safety", "Safety",
+            "What a real robot needs and the paper omits (all off = paper law).", (
         Key("safety", "anti_windup", "bool", "freeze int e_c and Gamma_hat while a voltage "
             "is clipped (conditional integration)", False, presets={"realistic": True}),
         Key("safety", "integral_limit", "pair", "bound on |int e_c| of each channel",

@@ -64,7 +64,8 @@ def value(config: Config, claim: str, point: dict, gamma_star) -> float:
     delta = np.array([point["delta1"], point["delta2"]])
 
     layout = lyapunov.JOINT_STATE
-    plant_pose, plant_velocity = names.PLANT_STATE.group("pose"), names.PLANT_STATE.group("velocity")
+    plant_pose = names.PLANT_STATE.group("pose")
+    plant_velocity = names.PLANT_STATE.group("velocity")
 
     def outputs(x):
         reference = ca.vertcat(ca.DM(x[layout.group("reference")]), acceleration)
