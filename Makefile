@@ -20,8 +20,10 @@ test: setup
 bench: setup
 	@for script in bench/*.py; do echo "== $$script"; $(PYTHON) $$script || exit 1; done
 
+# Everything written from the model: generated/ and docs/configuration.md.
 generate: setup
 	$(PYTHON) -m codegen
+	$(PYTHON) -m wmr_asmc.docs
 
 clean:
 	rm -rf $(OUT) build

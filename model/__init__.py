@@ -3,4 +3,5 @@
 Builds Functions only: no files are written and nothing is built at import.
 """
 
-__all__ = ["names", "parameters", "config", "functions", "limits"]
+__all__ = ["entries", "table", "names", "parameters", "config", "functions", "limits",
+           "toml_text", "docs"]
