@@ -8,9 +8,9 @@ import sys
 
 import pytest
 
-from test_config_validation import (BOOLEANS, CHOICES, NUMERIC, TEXTS, bad_values,
-                                    toml_with)
 from wmr_asmc import cli
+
+from helpers.config_cases import BOOLEANS, CHOICES, NUMERIC, TEXTS, bad_values, toml_with
 
 EARLIER = {"eight_asmc.csv": "t,x\n0,1\n", "eight_asmc_metrics.json": "{}\n", "notes.txt": "keep"}
 

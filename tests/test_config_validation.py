@@ -1,10 +1,10 @@
-"""TOML configuration (spec section 8): every validated key rejects a bad value
-with an error naming the key and the allowed range.
+"""TOML configuration: every validated key rejects a bad value with an error
+naming the key and the allowed range.
 
-The expected ranges below are written from the spec and the physics (a mass
-is > 0, a voltage limit >= 0 with 0 meaning "none", ...), not read from
-``model.config.SCHEMA``; a coverage test makes sure every key of the schema
-has a row here, so a new key cannot go untested.
+The expected ranges are typed in ``tests/helpers/config_cases.py`` from the
+physics and the documented contract, not read from ``model.config.SCHEMA``; a
+coverage test makes sure every key of the schema has a row there, so a new key
+cannot go untested.
 """
 
 from __future__ import annotations
@@ -17,66 +17,10 @@ import pytest
 from wmr_asmc.model import config
 from wmr_asmc.model.parameters import ConfigError
 
-#: key -> (kind, a good value, lower bound, lower bound excluded?, a wrong-type value)
-#: kind "real", "pair", "triple": the lower bound is checked exactly at its edge.
-NUMERIC = {
-    "robot.mass": ("real", 5.0, 0.0, True),
-    "robot.inertia": ("real", 2.5, 0.0, True),
-    "robot.wheel_separation": ("real", 0.3, 0.0, True),
-    "robot.wheel_radius": ("real", 0.03, 0.0, True),
-    "motor.armature_resistance": ("real", 2.18, 0.0, True),
-    "motor.torque_constant": ("real", 0.0116, 0.0, True),
-    "motor.back_emf_constant": ("real", 0.0116, 0.0, False),
-    "motor.gear_ratio": ("real", 30.0, 0.0, True),
-    "motor.voltage_limit": ("real", 12.0, 0.0, False),          # 0 = no saturation
-    "kinematic.k1": ("real", 1.0, 0.0, True),                   # spec 4: k_i > 0
-    "kinematic.k2": ("real", 5.0, 0.0, True),
-    "kinematic.k3": ("real", 2.0, 0.0, True),
-    "sliding.beta": ("real", 5.0, 0.0, True),                   # beta > 0
-    "sliding.epsilon": ("real", 0.05, 0.0, True),               # epsilon > 0
-    "sliding.switching_gain": ("pair", [1.0, 1.0], 0.0, True),  # spec 4: K > 0
-    "adaptive.rho": ("pair", [50.0, 50.0], 0.0, True),          # rho_i > 0
-    "adaptive.gamma0": ("pair", [0.0, 0.0], 0.0, False),
-    "adaptive.gamma_max": ("pair", [0.0, 0.0], 0.0, False),     # 0 = unbounded
-    "safety.integral_limit": ("pair", [0.0, 0.0], 0.0, False),  # 0 = unbounded
-    "plant.mass_scale": ("real", 1.0, 0.0, True),
-    "plant.inertia_scale": ("real", 1.0, 0.0, True),
-    "scenario.duration": ("real", 1.0, 0.0, True),
-    "scenario.q0": ("triple", [0.0, 0.0, 0.0], None, False),    # any finite posture
-    "scenario.disturbance_amplitude": ("real", 0.5, 0.0, False),
-    "scenario.disturbance_frequency": ("real", 1.0, 0.0, False),
-    "scenario.payload_time": ("real", 10.0, 0.0, False),
-    "scenario.payload_factor": ("real", 0.5, None, False),      # see the payload test
-    "sim.dt": ("real", 0.001, 0.0, True),
-    "sim.control_rate": ("real", 0.0, 0.0, False),              # 0 = continuous
-}
-CHOICES = {
-    "scenario.trajectory": ("line", "eight"),
-    "scenario.controller": ("smc", "asmc"),
-}
-BOOLEANS = ["safety.anti_windup", "scenario.disturbance", "scenario.payload"]
-TEXTS = ["reference.x", "reference.y"]
+from helpers.config_cases import (BOOLEANS, CHOICES, NUMERIC, TEXTS, bad_values, toml_with,
+                                  with_element)
 
 INTERVAL = re.compile(r"([\[(])\s*(-?inf|[-+0-9.e]+)\s*,\s*(-?inf|[-+0-9.e]+)\s*([\])])")
-
-
-def toml_value(value) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, str):
-        return f'"{value}"'
-    if isinstance(value, float) and math.isnan(value):
-        return "nan"
-    if isinstance(value, float) and math.isinf(value):
-        return "inf" if value > 0 else "-inf"
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(toml_value(item) for item in value) + "]"
-    return repr(value)
-
-
-def toml_with(key: str, value, extra: str = "") -> str:
-    section, name = key.split(".")
-    return f"{extra}[{section}]\n{name} = {toml_value(value)}\n"
 
 
 def rejection(key: str, value, extra: str = "") -> str:
@@ -92,25 +36,6 @@ def interval(message: str) -> tuple[str, float, float, str]:
     assert found, f"no allowed range in the message: {message}"
     opening, low, high, closing = found.groups()
     return opening, float(low), float(high), closing
-
-
-def with_element(good, index, value):
-    changed = list(good)
-    changed[index] = value
-    return changed
-
-
-def bad_values(kind, good, low, low_open):
-    """Out-of-range values: at or below the lower edge, not finite."""
-    if kind == "real":
-        values = [float("nan"), float("inf")]
-        if low is not None:
-            values.append(low if low_open else low - 0.5)
-        return values
-    values = [with_element(good, len(good) - 1, float("inf"))]
-    if low is not None:
-        values.append(with_element(good, 0, low if low_open else low - 0.5))
-    return values
 
 
 def test_config_validation_table_covers_every_schema_key():
