@@ -77,8 +77,8 @@ def _defaults(key: Key) -> list[str]:
     return cells
 
 
-def _meaning(key: Key) -> str:
-    return key.doc + (f" ({key.note})" if key.note else "")
+def _meaning(entry: Key | Element) -> str:
+    return entry.doc + (f"; {entry.note}" if entry.note else "")
 
 
 def _keys_section() -> list[str]:
@@ -149,17 +149,16 @@ def _guard(element: Element) -> str:
     return element.guard.text() if element.guard is not None else "–"
 
 
-def _vector_section(vector: Vector, with_source: bool) -> list[str]:
+def _vector_section(vector: Vector, with_source: bool, with_guard: bool) -> list[str]:
     lines = [f"### {vector.label}", "", vector.doc[0].upper() + vector.doc[1:] + ".", ""]
-    head = "| index | name | unit | meaning | "
-    head += "from | guard |" if with_source else "guard |"
-    lines += [head, "|" + "---|" * (6 if with_source else 5)]
+    head = ["index", "name", "unit", "meaning"] + ["from"] * with_source + ["guard"] * with_guard
+    lines += [_row(head), "|" + "---|" * len(head)]
     for index, element in enumerate(vector.elements):
-        meaning = element.doc + (f" ({element.note})" if element.note else "")
-        cells = [str(index), f"`{element.name}`", element.unit or "–", meaning]
+        cells = [str(index), f"`{element.name}`", element.unit or "–", _meaning(element)]
         if with_source:
             cells.append(_source(element))
-        cells.append(_guard(element))
+        if with_guard:
+            cells.append(_guard(element))
         lines.append(_row(cells))
     lines.append("")
     return lines
@@ -173,10 +172,10 @@ def _vectors_section() -> list[str]:
              "Python safe step accept (every element must also be finite; outside: a fault "
              "status, zero output, state unchanged); every configuration range above lies "
              "inside the guard of the element it fills.", ""]
-    lines += _vector_section(table.CONTROLLER_PARAMETERS, True)
-    lines += _vector_section(table.PLANT_PARAMETERS, True)
+    lines += _vector_section(table.CONTROLLER_PARAMETERS, True, True)
+    lines += _vector_section(table.PLANT_PARAMETERS, True, False)
     for vector in (table.PLANT_STATE, table.REFERENCE, table.CONTROLLER_STATE):
-        lines += _vector_section(vector, False)
+        lines += _vector_section(vector, False, True)
     lines += ["## Simulation CSV columns", "",
               "`wmr-asmc simulate` writes one row per plant step, columns in this order "
               "(a public contract):", "", "| column | unit | meaning |", "|---|---|---|"]

@@ -280,7 +280,7 @@ CONTROLLER_PARAMETERS = Vector("CONTROLLER_PARAMETERS", (
             guard=_SWITCH_GUARD, source=_key("safety.anti_windup")),
     Element("sample_period", "s", "controller period T_s", "sampled step only",
             guard=_POSITIVE_GUARD, source=_key("sample_period")),
-), "controller parameters: what the controller knows (units: model/table.py)")
+), "controller parameters: what the controller knows (units: docs/configuration.md)")
 
 PLANT_PARAMETERS = Vector("PLANT_PARAMETERS", (
     Element("mass", "kg", "true m before the payload",
@@ -296,7 +296,7 @@ PLANT_PARAMETERS = Vector("PLANT_PARAMETERS", (
     Element("payload_time", "s", "when m and I step up", source=_key("scenario.payload_time")),
     Element("payload_factor", "", "relative step of m and I (0.5 = +50 %)",
             source=_key("scenario.payload_factor", when="scenario.payload")),
-), "plant parameters: what the simulated world is (units: model/table.py)")
+), "plant parameters: what the simulated world is (units: docs/configuration.md)")
 
 MOTOR_PARAMETERS = Vector("MOTOR_PARAMETERS", _MOTOR, "motor constants of (48)")
 
