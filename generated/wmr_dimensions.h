@@ -67,7 +67,7 @@ enum wmr_controller_state_index {
     WMR_CONTROLLER_STATE_GAMMA_2 = 3, /* adaptive gain estimate Gamma_hat_2 (30); SMC: K2 [rad/s^2] */
 };
 
-/* model.names.CONTROLLER_PARAMETERS: controller parameters: what the controller knows (units: model/table.py) */
+/* model.names.CONTROLLER_PARAMETERS: controller parameters: what the controller knows (units: docs/configuration.md) */
 #define WMR_NP_CONTROLLER 24
 enum wmr_controller_parameter_index {
     WMR_CONTROLLER_PARAMETER_MASS = 0, /* nominal m [kg] */
@@ -96,7 +96,7 @@ enum wmr_controller_parameter_index {
     WMR_CONTROLLER_PARAMETER_SAMPLE_PERIOD = 23, /* controller period T_s [s]; sampled step only */
 };
 
-/* model.names.PLANT_PARAMETERS: plant parameters: what the simulated world is (units: model/table.py) */
+/* model.names.PLANT_PARAMETERS: plant parameters: what the simulated world is (units: docs/configuration.md) */
 #define WMR_NP_PLANT 12
 enum wmr_plant_parameter_index {
     WMR_PLANT_PARAMETER_MASS = 0, /* true m before the payload [kg] */
