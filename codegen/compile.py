@@ -1,8 +1,10 @@
 """Compile the generated C and its check programs (used by tests/ and bench/).
 
-Every build uses the strict flags of the issue, ``-std=c99 -Wall -Wextra
--Werror -pedantic``; the float build adds ``-Wdouble-promotion`` so an
-implicit float -> double conversion is an error, not a silent slowdown.
+Every build uses strict flags, ``-std=c99 -Wall -Wextra -Werror -pedantic``
+and ``-Wmissing-prototypes -Wstrict-prototypes`` (every external function of
+the generated C is declared by its own header); each precision adds its
+:attr:`Precision.strict_flags` (float: ``-Wdouble-promotion``, so an implicit
+float -> double conversion is an error, not a silent slowdown).
 """
 
 from __future__ import annotations
@@ -10,12 +12,14 @@ from __future__ import annotations
 import subprocess
 from pathlib import Path
 
+from .precision import PRECISIONS
 from .tree import GENERATED, REPOSITORY
 
 __all__ = ["STRICT", "SANITIZERS", "ARM_FLAGS", "CHECK_PROGRAMS", "function_sources",
            "api_sources", "compile_program", "compile_objects", "undefined_symbols"]
 
-STRICT = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"]
+STRICT = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wmissing-prototypes",
+          "-Wstrict-prototypes"]
 SANITIZERS = ["-O1", "-g", "-fno-omit-frame-pointer", "-fsanitize=address,undefined",
               "-fno-sanitize-recover=all"]
 #: Cortex-M4F with its single-precision FPU, hard-float ABI.
@@ -24,7 +28,7 @@ CHECK_PROGRAMS = REPOSITORY / "codegen" / "c"
 
 
 def _precision_flags(precision: str) -> list[str]:
-    return ["-Wdouble-promotion"] if precision == "float" else []
+    return list(PRECISIONS[precision].strict_flags)
 
 
 def function_sources(precision: str, root: Path = GENERATED) -> list[Path]:

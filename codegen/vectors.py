@@ -21,6 +21,8 @@ import numpy as np
 
 from wmr_asmc.model import config, controller, functions, names
 
+from .render import render
+
 __all__ = ["SEED", "RANDOM_ROWS", "FLOAT_TOLERANCE", "DOUBLE_TOLERANCE", "error_ratio",
            "golden_rows", "vectors_header"]
 
@@ -199,39 +201,18 @@ def _number(value: float) -> str:
 
 
 def vectors_header(built: dict[str, ca.Function]) -> str:
-    """Text of wmr_test_vectors.h (without banner)."""
-    lines = ["#ifndef WMR_GENERATED_TEST_VECTORS_H", "#define WMR_GENERATED_TEST_VECTORS_H", "",
-             f"/* Seed {SEED}, {RANDOM_ROWS} random rows per Function (inputs rounded to",
-             " * float32 values), then edge-case rows for the controller Functions.",
-             " * Criterion: |c - g| <= tol * max(|g|, 1) per element,",
-             f" * tol = {DOUBLE_TOLERANCE:g} (double build), {FLOAT_TOLERANCE:g} (float build). */",
-             f"#define WMR_TV_DOUBLE_TOLERANCE {_number(DOUBLE_TOLERANCE)}",
-             f"#define WMR_TV_FLOAT_TOLERANCE {_number(FLOAT_TOLERANCE)}", "",
-             "/* X(name) for every Function with vectors. */",
-             "#define WMR_TV_FUNCTIONS(X) \\"]
-    lines += [f"    X({name}) \\" for name in built]
-    lines += ["", ""]
+    """Text of wmr_test_vectors.h (without banner), from ``templates/test_vectors.h.j2``."""
+    tables = []
     for name, function in built.items():
         rows = golden_rows(function)
-        sizes_in = [function.numel_in(i) for i in range(function.n_in())]
-        sizes_out = [function.numel_out(i) for i in range(function.n_out())]
-        lines.append(f"/* {name}: {len(rows)} rows */")
-        lines.append(f"#define WMR_TV_{name}_ROWS {len(rows)}")
-        lines.append(f"#define WMR_TV_{name}_N_IN {len(sizes_in)}")
-        lines.append(f"#define WMR_TV_{name}_N_OUT {len(sizes_out)}")
-        lines.append(f"#define WMR_TV_{name}_WIDTH_IN {sum(sizes_in)}")
-        lines.append(f"#define WMR_TV_{name}_WIDTH_OUT {sum(sizes_out)}")
-        lines.append(f"static const int wmr_tv_{name}_sizes_in[{len(sizes_in)}] = "
-                     f"{{{', '.join(map(str, sizes_in))}}};")
-        lines.append(f"static const int wmr_tv_{name}_sizes_out[{len(sizes_out)}] = "
-                     f"{{{', '.join(map(str, sizes_out))}}};")
-        for label, index in (("in", 0), ("out", 1)):
-            width = sum(sizes_in) if label == "in" else sum(sizes_out)
-            lines.append(f"static const double wmr_tv_{name}_{label}[{len(rows)}][{width}] = {{")
-            for row in rows:
-                flat = np.concatenate(row[index])
-                lines.append("    {" + ", ".join(_number(v) for v in flat) + "},")
-            lines.append("};")
-        lines.append("")
-    lines += ["#endif /* WMR_GENERATED_TEST_VECTORS_H */", ""]
-    return "\n".join(lines)
+        tables.append({
+            "name": name,
+            "sizes_in": [function.numel_in(i) for i in range(function.n_in())],
+            "sizes_out": [function.numel_out(i) for i in range(function.n_out())],
+            "inputs": [", ".join(_number(v) for v in np.concatenate(row[0])) for row in rows],
+            "outputs": [", ".join(_number(v) for v in np.concatenate(row[1])) for row in rows]})
+    return render("test_vectors.h.j2", seed=SEED, random_rows=RANDOM_ROWS,
+                  double_tolerance_text=f"{DOUBLE_TOLERANCE:g}",
+                  float_tolerance_text=f"{FLOAT_TOLERANCE:g}",
+                  double_tolerance=_number(DOUBLE_TOLERANCE),
+                  float_tolerance=_number(FLOAT_TOLERANCE), functions=tables)
