@@ -31,7 +31,8 @@ STEP_OUTPUTS = {
     "surface": "PI sliding surface s (14) [m/s, rad/s]",
     "velocity_error": "velocity error e_c = v_c - p (12) [m/s, rad/s]",
     "tracking_error": "tracking error q_e (5), theta_e wrapped to (-pi, pi] [m, m, rad]",
-    "saturated": "1 if a voltage was clipped this sample (anti-windup acts if enabled), else 0",
+    "saturated": "1 if a voltage was clipped this sample (anti-windup acts if enabled), "
+                 "else 0 [-]",
 }
 
 
