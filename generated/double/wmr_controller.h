@@ -68,7 +68,7 @@ typedef struct wmr_controller_output {
     wmr_real surface[WMR_NVELOCITY]; /* PI sliding surface s (14) [m/s, rad/s] */
     wmr_real velocity_error[WMR_NVELOCITY]; /* velocity error e_c = v_c - p (12) [m/s, rad/s] */
     wmr_real tracking_error[WMR_NQE]; /* tracking error q_e (5), theta_e wrapped to (-pi, pi] [m, m, rad] */
-    int saturated; /* 1 if a voltage was clipped this sample (anti-windup acts if enabled), else 0 */
+    int saturated; /* 1 if a voltage was clipped this sample (anti-windup acts if enabled), else 0 [-] */
 } wmr_controller_output;
 
 /* Status of one set of step inputs against the limits above (no evaluation):

@@ -51,7 +51,7 @@ typedef struct wmr_asmc_controller {
     wmr_real gamma_1; /* adaptive gain estimate Gamma_hat_1 of (30) [m/s^2] */
     wmr_real gamma_2; /* adaptive gain estimate Gamma_hat_2 of (30) [rad/s^2] */
     /* Validated copy of the parameters, indexed by WMR_CONTROLLER_PARAMETER_*
-     * (each entry's unit in wmr_dimensions.h). */
+     * [unit of each entry: its enum comment in wmr_dimensions.h] */
     wmr_real parameters[WMR_NP_CONTROLLER];
     /* Gamma_hat(0) given to init, restored by reset [m/s^2, rad/s^2] */
     wmr_real initial_gamma[2];

@@ -49,7 +49,7 @@ typedef struct wmr_smc_controller {
     wmr_real gamma_1; /* copy of the switching gain K1 (parameter switching_gain_1); the SMC law reads K from the parameters, the copy only fills the gamma1 CSV column [m/s^2] */
     wmr_real gamma_2; /* copy of the switching gain K2 (parameter switching_gain_2), as gamma_1 [rad/s^2] */
     /* Validated copy of the parameters, indexed by WMR_CONTROLLER_PARAMETER_*
-     * (each entry's unit in wmr_dimensions.h). */
+     * [unit of each entry: its enum comment in wmr_dimensions.h] */
     wmr_real parameters[WMR_NP_CONTROLLER];
     /* K = (switching_gain_1, switching_gain_2) at init, restored by reset [m/s^2, rad/s^2] */
     wmr_real initial_gamma[2];
