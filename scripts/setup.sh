@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Install what wmr-asmc needs on a fresh Debian machine, only what is missing:
-# from Debian, the C compiler, the ARM toolchain, QEMU, clang with its
-# sanitizer and libFuzzer runtimes, valgrind, and Python with venv; then a
+# from Debian, the C and C++ compilers, CMake, the ARM toolchain, QEMU, clang
+# with its sanitizer and libFuzzer runtimes, valgrind, and Python with venv; then a
 # Python venv .venv with the project and its test/plot/cluster extras.
 # Safe to run repeatedly.
 set -euo pipefail
@@ -18,7 +18,7 @@ install() {
 }
 
 missing=()
-for package in gcc make gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang valgrind; do
+for package in gcc g++ make cmake gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang valgrind; do
   dpkg -s "$package" >/dev/null 2>&1 || missing+=("$package")
 done
 python=${PYTHON:-python3}
