@@ -33,7 +33,7 @@ from . import descriptions
 from .controllers import PRESET_TEXT, controller_text
 from .dimensions import enum_name
 from .precision import Precision
-from .render import render
+from .render import banner, render
 
 __all__ = ["common_files", "controller_files", "STATUS_NAMES"]
 
@@ -196,8 +196,24 @@ def _sample_period() -> float:
     return periods.pop()
 
 
+#: Common file -> (its template, what it holds).
+_COMMON = {"wmr_controller.h": ("controller.h.j2", "typed controller API, shared part"),
+           "wmr_controller.c": ("controller.c.j2", "typed controller API, shared part"),
+           "wmr_input_guard.h": ("input_guard.h.j2",
+                                 "typed controller API, per-sample input guard (internal)")}
+
+
+def _file(name: str, template: str, what: str, kinds, precision: Precision, values) -> str:
+    """One typed-API file: its banner, then the filled template."""
+    steps = ", ".join(f"wmr_{kind}_step" for kind in kinds)
+    sources = [f"Model functions: {steps} of model.functions.build_all();",
+               "input limits and status codes from model/limits.py, presets from model/config.py;",
+               f"template codegen/templates/{template}"]
+    return banner(f"{what} ({name})", sources, precision) + render(template, **values)
+
+
 def common_files(precision: Precision) -> dict[str, str]:
-    """``wmr_controller.h/.c`` and ``wmr_input_guard.h`` for one precision."""
+    """``wmr_controller.h/.c`` and ``wmr_input_guard.h`` for one precision, with banners."""
     period = _sample_period()
     values = {
         "precision": precision, "limits_comment": _limits_comment(),
@@ -211,9 +227,8 @@ def common_files(precision: Precision) -> dict[str, str]:
         "presets": _presets(precision), "sample_period": f"{period:g}",
         "sample_rate": f"{1.0 / period:g}",
     }
-    return {"wmr_controller.h": render("controller.h.j2", **values),
-            "wmr_input_guard.h": render("input_guard.h.j2", **values),
-            "wmr_controller.c": render("controller.c.j2", **values)}
+    return {name: _file(name, template, what, controller.CONTROLLERS, precision, values)
+            for name, (template, what) in _COMMON.items()}
 
 
 def _output_values(result: str) -> list[str]:
@@ -232,7 +247,7 @@ def _output_values(result: str) -> list[str]:
 
 
 def controller_files(kind: str, precision: Precision) -> dict[str, str]:
-    """``wmr_<kind>_controller.h/.c`` for one controller and precision."""
+    """``wmr_<kind>_controller.h/.c`` for one controller and precision, with banners."""
     _step(kind)
     text = controller_text(kind, names.CONTROLLER_STATE)
     gammas = [name for name in names.CONTROLLER_STATE if name.startswith("gamma")]
@@ -256,5 +271,7 @@ def controller_files(kind: str, precision: Precision) -> dict[str, str]:
         "output_sum": _output_values("result."),
         "outputs_finite": [f"isfinite({v})" for v in _output_values("result->")],
     }
-    return {f"wmr_{kind}_controller.h": render("kind_controller.h.j2", **values),
-            f"wmr_{kind}_controller.c": render("kind_controller.c.j2", **values)}
+    return {f"wmr_{kind}_controller{suffix}": _file(
+                f"wmr_{kind}_controller{suffix}", f"kind_controller{suffix}.j2",
+                f"typed API of the {kind.upper()} controller", (kind,), precision, values)
+            for suffix in (".h", ".c")}

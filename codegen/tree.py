@@ -30,7 +30,7 @@ from pathlib import Path
 from wmr_asmc.model import config, controller, functions
 
 from . import api, dimensions, emit, render, vectors, version
-from .precision import PRECISIONS, Precision
+from .precision import PRECISIONS
 
 __all__ = ["REPOSITORY", "GENERATED", "UPDATE_COMMAND", "build_tree", "write_tree",
            "compare_trees"]
@@ -38,29 +38,6 @@ __all__ = ["REPOSITORY", "GENERATED", "UPDATE_COMMAND", "build_tree", "write_tre
 REPOSITORY = Path(__file__).resolve().parents[1]
 GENERATED = REPOSITORY / "generated"
 UPDATE_COMMAND = render.UPDATE_COMMAND
-
-
-def _api_sources(template: str, kinds) -> list[str]:
-    steps = ", ".join(f"wmr_{kind}_step" for kind in kinds)
-    return [f"Model functions: {steps} of model.functions.build_all();",
-            "input limits and status codes from model/limits.py, presets from model/config.py;",
-            f"template codegen/templates/{template}"]
-
-
-def _api_files(precision: Precision) -> dict[str, str]:
-    """The typed API of one precision, each file with its banner."""
-    every = controller.CONTROLLERS
-    typed = {name: ("typed controller API, shared part", "controller" + name[-2:] + ".j2",
-                    every, text)
-             for name, text in api.common_files(precision).items()}
-    typed["wmr_input_guard.h"] = ("typed controller API, per-sample input guard (internal)",
-                                  "input_guard.h.j2", every, typed["wmr_input_guard.h"][3])
-    for kind in every:
-        for name, text in api.controller_files(kind, precision).items():
-            typed[name] = (f"typed API of the {kind.upper()} controller",
-                           "kind_controller" + name[-2:] + ".j2", (kind,), text)
-    return {name: render.banner(f"{what} ({name})", _api_sources(template, kinds), precision)
-            + text for name, (what, template, kinds, text) in typed.items()}
 
 
 def build_tree() -> dict[str, bytes]:
@@ -81,7 +58,10 @@ def build_tree() -> dict[str, bytes]:
         for function in built.values():
             for name, text in emit.function_sources(function, precision).items():
                 files[f"{precision.name}/{name}"] = text
-        for name, text in _api_files(precision).items():
+        typed = api.common_files(precision)
+        for kind in controller.CONTROLLERS:
+            typed.update(api.controller_files(kind, precision))
+        for name, text in typed.items():
             files[f"{precision.name}/{name}"] = text
     bodies = {path: version.strip_banner(text) for path, text in files.items()
               if version.is_function_file(text)}

@@ -27,7 +27,7 @@ __all__ = ["package_version", "model_hash", "model_hash_of_tree", "strip_banner"
 _PYPROJECT = Path(__file__).resolve().parents[1] / "pyproject.toml"
 _BANNER_END = " */\n"
 #: How the banner of a Function's C names it (``Model function: wmr_x of ...``).
-FUNCTION_SOURCE = " * Model function: "
+FUNCTION_SOURCE = "Model function: "
 
 
 def package_version() -> str:
@@ -56,7 +56,7 @@ def model_hash(bodies: dict[str, str]) -> str:
 def is_function_file(text: str) -> bool:
     """True for the C of a model Function: its banner names the Function."""
     return text.startswith("/* DO NOT EDIT") and \
-        f"\n{FUNCTION_SOURCE}" in text[:text.find(_BANNER_END) + 1]
+        f"\n * {FUNCTION_SOURCE}" in text[:text.find(_BANNER_END) + 1]
 
 
 def model_hash_of_tree(root: Path) -> str:

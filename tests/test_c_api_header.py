@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import hashlib
 import re
+import shutil
 import subprocess
 import tomllib
 
@@ -134,8 +135,6 @@ def test_c_api_model_hash_is_the_stated_sha256_of_the_function_files(printed, tm
     assert _recomputed_hash(GENERATED) == stated
     assert printed["float"]["version"][1] == stated
     # A change in one Function's C changes the hash; the typed API does not count.
-    import shutil
-
     copy = tmp_path / "generated"
     shutil.copytree(GENERATED, copy)
     api = copy / "double" / "wmr_asmc_controller.c"
