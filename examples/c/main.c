@@ -116,12 +116,14 @@ int main(void)
             ++faults; /* output is all zero: the motors stop */
         }
         for (wheel = 0; wheel < WMR_NWHEELS; ++wheel) {
-            const wmr_real magnitude = (wmr_real)fabs((double)output.voltage[wheel]);
+            const wmr_real volts = output.voltage[wheel];
+            const wmr_real magnitude = volts < 0 ? -volts : volts;
             largest_voltage = magnitude > largest_voltage ? magnitude : largest_voltage;
         }
         plant_step(robot, output.voltage, t, period, plant);
     }
 
+    /* The report is the only double arithmetic; the loop above uses wmr_real only. */
     distance = (wmr_real)hypot((double)output.tracking_error[WMR_TRACKING_ERROR_X_E],
                                (double)output.tracking_error[WMR_TRACKING_ERROR_Y_E]);
     printf("after %d samples: position error %.3g m, heading error %.3g rad, "
