@@ -131,3 +131,25 @@ def test_c_api_installed_package_is_found_by_an_outside_project(cmake_trees, tmp
     header = prefix / "include" / "wmr_asmc" / "float" / "wmr_asmc_controller.h"
     assert header.read_bytes() == (tree.GENERATED / "float" / "wmr_asmc_controller.h").read_bytes()
     assert not (prefix / "include" / "wmr_asmc" / "float" / "wmr_input_guard.h").exists()
+
+
+def test_c_api_add_subdirectory_gives_the_targets_without_examples(tmp_path):
+    project = tmp_path / "robot"
+    project.mkdir()
+    shutil.copy(EXAMPLES / "c" / "main.c", project / "main.c")
+    (project / "CMakeLists.txt").write_text(f"""
+cmake_minimum_required(VERSION 3.16)
+project(robot LANGUAGES C)
+add_subdirectory("{REPOSITORY.as_posix()}" wmr_asmc)
+add_executable(robot main.c)
+target_link_libraries(robot PRIVATE wmr_asmc::controller_float)
+""")
+    build = project / "build"
+    cc, _ = TOOLCHAINS["gnu"]
+    run(["cmake", "-S", project, "-B", build, f"-DCMAKE_C_COMPILER={cc}"])
+    cache = (build / "CMakeCache.txt").read_text()
+    # Inside another project the examples and the -Werror flags stay off.
+    assert "WMR_ASMC_BUILD_EXAMPLES:BOOL=OFF" in cache and "WMR_ASMC_STRICT:BOOL=OFF" in cache
+    run(["cmake", "--build", build, "--parallel", "2", "--target", "robot"])
+    check_example_output(run([build / "robot"]).stdout, "float", "realistic")
+    assert not (build / "wmr_asmc" / "examples").exists()
