@@ -33,6 +33,8 @@ class ControllerText:
     initial_gamma: str
     #: What reset does to gamma_1/2.
     reset: str
+    #: The state bounds the generated step enforces (besides the voltage limit).
+    bounds: str
 
 
 _INTEGRALS = {
@@ -54,7 +56,8 @@ CONTROLLER_TEXT = {
         gamma_parameters=("switching_gain_1", "switching_gain_2"),
         initial_gamma="K = (switching_gain_1, switching_gain_2) at init, restored by "
                       "reset [m/s^2, rad/s^2]",
-        reset="gamma_1/2 to K (unused by the SMC law, kept for the CSV columns)"),
+        reset="gamma_1/2 to K (unused by the SMC law, kept for the CSV columns)",
+        bounds="the integral bound"),
     "asmc": ControllerText(
         kind="asmc",
         title="adaptive PI sliding-mode controller (ASMC): switching gain Gamma_hat "
@@ -65,7 +68,8 @@ CONTROLLER_TEXT = {
         takes_initial_gamma=True,
         gamma_parameters=(),
         initial_gamma="Gamma_hat(0) given to init, restored by reset [m/s^2, rad/s^2]",
-        reset="Gamma_hat to the Gamma_hat(0) given to init"),
+        reset="Gamma_hat to the Gamma_hat(0) given to init",
+        bounds="the integral and Gamma_hat bounds"),
 }
 
 #: One line per preset of model.config.PRESETS, for the preset initializers.
