@@ -31,10 +31,10 @@
  *         status = wmr_asmc_controller_step(&controller, pose, velocity, reference, &output);
  *         apply output.voltage (zero on any fault)
  *
- * The voltage limit (|V| <= V_max when V_max > 0), the anti-windup, the
- * integral and Gamma_hat bounds are part of the generated step (the symbolic
- * model).  This API adds only the fault guard: on any status other than
- * WMR_STATUS_OK the output is all zero and the controller state is unchanged.
+ * Part of the generated step (the symbolic model): the voltage limit
+ * (|V| <= V_max when V_max > 0), the anti-windup and the integral and Gamma_hat bounds.
+ * This API adds only the fault guard: on any status other than WMR_STATUS_OK
+ * the output is all zero and the controller state is unchanged.
  * The input limits are listed in wmr_controller.h.
  */
 
