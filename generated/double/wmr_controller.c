@@ -181,7 +181,7 @@ wmr_status wmr_parameters_paper(wmr_real parameters[WMR_NP_CONTROLLER])
         0.0, /* WMR_CONTROLLER_PARAMETER_INTEGRAL_LIMIT_1: bound on |integral_v| [m]; 0 = unbounded (paper) */
         0.0, /* WMR_CONTROLLER_PARAMETER_INTEGRAL_LIMIT_2: bound on |integral_w| [rad]; 0 = unbounded (paper) */
         0.0, /* WMR_CONTROLLER_PARAMETER_ANTI_WINDUP: 1 = freeze integral and gamma while V saturates */
-        0.001, /* WMR_CONTROLLER_PARAMETER_SAMPLE_PERIOD: controller period T_s [s] (sampled step only) */
+        0.001, /* WMR_CONTROLLER_PARAMETER_SAMPLE_PERIOD: controller period T_s [s]; sampled step only */
     };
     int index;
     if (parameters == NULL) {
@@ -231,7 +231,7 @@ wmr_status wmr_parameters_realistic(wmr_real parameters[WMR_NP_CONTROLLER])
         2.0, /* WMR_CONTROLLER_PARAMETER_INTEGRAL_LIMIT_1: bound on |integral_v| [m]; 0 = unbounded (paper) */
         2.0, /* WMR_CONTROLLER_PARAMETER_INTEGRAL_LIMIT_2: bound on |integral_w| [rad]; 0 = unbounded (paper) */
         1.0, /* WMR_CONTROLLER_PARAMETER_ANTI_WINDUP: 1 = freeze integral and gamma while V saturates */
-        0.001, /* WMR_CONTROLLER_PARAMETER_SAMPLE_PERIOD: controller period T_s [s] (sampled step only) */
+        0.001, /* WMR_CONTROLLER_PARAMETER_SAMPLE_PERIOD: controller period T_s [s]; sampled step only */
     };
     int index;
     if (parameters == NULL) {
