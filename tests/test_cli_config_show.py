@@ -78,7 +78,11 @@ def test_cli_version_names_package_casadi_and_generated_hash(capsys):
                 " | while read -r f; do printf '%s\\0' \"$f\"; cat \"$f\"; done | sha256sum")
     expected = subprocess.run(["bash", "-c", pipeline], cwd=ROOT, capture_output=True,
                               text=True, check=True).stdout.split()[0]
-    assert lines[2].startswith(f"generated code sha256 {expected} ")
+    assert lines[3].startswith(f"generated/ sha256 {expected} ")
+    # the model hash the C sees, recomputed from the Function files on disk
+    from wmr_asmc.codegen import version as generated_version
+    recomputed = generated_version.model_hash_of_tree(version._generated_directory())
+    assert lines[2].startswith(f"model hash {recomputed} (WMR_ASMC_MODEL_HASH")
 
 
 def test_cli_version_hash_changes_with_the_generated_code(tmp_path, monkeypatch):

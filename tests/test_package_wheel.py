@@ -105,7 +105,8 @@ def test_package_wheel_version_and_config_show(installed):
     assert lines[0] == f"wmr-asmc {project['version']}" and lines[1].startswith("CasADi ")
     # the installed generated/ is the checkout's, so the hash is the same
     from wmr_asmc import version
-    assert lines[2].startswith(f"generated code sha256 {version.generated_hash()} ")
+    assert lines[2].startswith(f"model hash {version.model_hash()} ")
+    assert lines[3].startswith(f"generated/ sha256 {version.generated_hash()} ")
     done = _run(installed, "config", "--show", "--scenario", "eight-realistic")
     assert done.returncode == 0, done.stderr
     from wmr_asmc.model import config

@@ -1,9 +1,14 @@
 """``wmr-asmc --version``: the package, CasADi and the generated code it runs.
 
-The generated-code hash is the SHA-256 over every file of ``generated/`` (the
-checkout's, or the installed package data): each file's path relative to
-``generated/``, a NUL byte, its bytes, in the byte order of the paths.  Two installs
-print the same hash exactly when they compile the same generated C.
+Two hashes of ``generated/`` (the checkout's, or the installed package data):
+
+* the **model hash**, ``WMR_ASMC_MODEL_HASH`` of ``generated/wmr_version.h``,
+  which C programs see too: SHA-256 over the model Functions' C of both
+  precisions, below their banners (:mod:`codegen.version` says how); equal
+  for the same equations and CasADi output;
+* the **tree hash**, SHA-256 over every file of ``generated/``: each file's
+  path relative to ``generated/``, a NUL byte, its bytes, in the byte order of
+  the paths; equal exactly when two installs compile the same generated C.
 """
 
 from __future__ import annotations
@@ -12,7 +17,7 @@ import hashlib
 from importlib import metadata
 from pathlib import Path
 
-__all__ = ["generated_hash", "version_text"]
+__all__ = ["generated_hash", "model_hash", "version_text"]
 
 #: Suffixes of the generated sources (other files of the package, such as
 #: Python bytecode, are not part of the generated code).
@@ -39,6 +44,15 @@ def generated_hash() -> str:
     return digest.hexdigest()
 
 
+def model_hash() -> str:
+    """``WMR_ASMC_MODEL_HASH`` of ``generated/wmr_version.h``."""
+    header = _generated_directory() / "wmr_version.h"
+    for line in header.read_text(encoding="utf-8").splitlines():
+        if line.startswith("#define WMR_ASMC_MODEL_HASH "):
+            return line.split('"')[1]
+    raise ValueError(f"{header}: no WMR_ASMC_MODEL_HASH")
+
+
 def _version(distribution: str) -> str:
     try:
         return metadata.version(distribution)
@@ -47,8 +61,10 @@ def _version(distribution: str) -> str:
 
 
 def version_text() -> str:
-    """Three lines: package version, CasADi version, generated-code hash."""
+    """Four lines: package version, CasADi version, model hash, tree hash."""
     return (f"wmr-asmc {_version('wmr-asmc')}\n"
             f"CasADi {_version('casadi')}\n"
-            f"generated code sha256 {generated_hash()} "
-            "(over every file of generated/: relative path, NUL, bytes, in path order)")
+            f"model hash {model_hash()} (WMR_ASMC_MODEL_HASH of generated/wmr_version.h: "
+            "SHA-256 over the model Functions' C of both precisions)\n"
+            f"generated/ sha256 {generated_hash()} "
+            "(every file of generated/: relative path, NUL, bytes, in path order)")
