@@ -51,6 +51,11 @@ def _row(cells) -> str:
     return "| " + " | ".join(str(cell).replace("|", "\\|") for cell in cells) + " |"
 
 
+def _table(head: list[str], rows) -> list[str]:
+    """A Markdown table (header, rule, rows) and the blank line after it."""
+    return [_row(head), "|" + "---|" * len(head), *(_row(cells) for cells in rows), ""]
+
+
 def _text(value) -> str:
     return f"`{value_text(value)}`"
 
@@ -85,38 +90,34 @@ def _keys_section() -> list[str]:
     lines = ["## Keys", "",
              "Defaults per preset; `scenario.duration` and `scenario.q0` default per "
              "trajectory when the file does not set them.", ""]
-    header = "| key | unit | meaning | " + " | ".join(table.PRESET_NAMES) + " | allowed |"
+    head = ["key", "unit", "meaning", *table.PRESET_NAMES, "allowed"]
     for section in table.SECTIONS:
-        lines += [f"### [{section.name}]", "", section.doc, "", header,
-                  "|" + "---|" * (4 + len(table.PRESET_NAMES))]
-        for key in section.keys:
-            cells = [f"`{key.dotted}`", key.unit or "–", _meaning(key), *_defaults(key),
-                     _range(key)]
-            lines.append(_row(cells))
-        lines.append("")
+        lines += [f"### [{section.name}]", "", section.doc, ""]
+        lines += _table(head, ([f"`{key.dotted}`", key.unit or "–", _meaning(key),
+                                *_defaults(key), _range(key)] for key in section.keys))
     return lines
 
 
 def _presets_section() -> list[str]:
     lines = ["## Presets", "",
              "Keys whose default differs between the presets (every other key: the same "
-             "default in both):", "",
-             "| key | " + " | ".join(table.PRESET_NAMES) + " |",
-             "|" + "---|" * (1 + len(table.PRESET_NAMES))]
+             "default in both):", ""]
+    rows = []
     for section in table.SECTIONS:
         for key in section.keys:
             values = [key.default_for(p) for p in table.PRESET_NAMES]
             if any(value != values[0] for value in values):
-                lines.append(_row([f"`{key.dotted}`", *(_text(v) for v in values)]))
-    lines += ["", "`paper` is the paper's law exactly (no saturation, no bounds, no "
+                rows.append([f"`{key.dotted}`", *(_text(v) for v in values)])
+    lines += _table(["key", *table.PRESET_NAMES], rows)
+    lines += ["`paper` is the paper's law exactly (no saturation, no bounds, no "
               "anti-windup) on the robot as printed; `realistic` is a 12 V, 30:1 gearmotor "
               "robot with every safety feature on.", ""]
     return lines
 
 
 def _scenarios_section() -> list[str]:
-    lines = ["## Named scenarios", "", "`--scenario NAME` is the preset's configuration with:", "",
-             "| name | settings |", "|---|---|"]
+    lines = ["## Named scenarios", "", "`--scenario NAME` is the preset's configuration with:", ""]
+    rows = []
     for name, sections in config.SCENARIOS.items():
         settings = []
         for section, values in sections.items():
@@ -125,9 +126,8 @@ def _scenarios_section() -> list[str]:
                              for key, value in values.items()]
             else:
                 settings.append(f"`{section} = {value_text(values)}`")
-        lines.append(_row([f"`{name}`", ", ".join(settings)]))
-    lines.append("")
-    return lines
+        rows.append([f"`{name}`", ", ".join(settings)])
+    return lines + _table(["name", "settings"], rows)
 
 
 def _source(element: Element) -> str:
@@ -152,16 +152,10 @@ def _guard(element: Element) -> str:
 def _vector_section(vector: Vector, with_source: bool, with_guard: bool) -> list[str]:
     lines = [f"### {vector.label}", "", vector.doc[0].upper() + vector.doc[1:] + ".", ""]
     head = ["index", "name", "unit", "meaning"] + ["from"] * with_source + ["guard"] * with_guard
-    lines += [_row(head), "|" + "---|" * len(head)]
-    for index, element in enumerate(vector.elements):
-        cells = [str(index), f"`{element.name}`", element.unit or "–", _meaning(element)]
-        if with_source:
-            cells.append(_source(element))
-        if with_guard:
-            cells.append(_guard(element))
-        lines.append(_row(cells))
-    lines.append("")
-    return lines
+    rows = ([str(index), f"`{element.name}`", element.unit or "–", _meaning(element)]
+            + [_source(element)] * with_source + [_guard(element)] * with_guard
+            for index, element in enumerate(vector.elements))
+    return lines + _table(head, rows)
 
 
 def _vectors_section() -> list[str]:
@@ -178,11 +172,10 @@ def _vectors_section() -> list[str]:
         lines += _vector_section(vector, False, True)
     lines += ["## Simulation CSV columns", "",
               "`wmr-asmc simulate` writes one row per plant step, columns in this order "
-              "(a public contract):", "", "| column | unit | meaning |", "|---|---|---|"]
-    for element in table.CSV_COLUMNS.elements:
-        lines.append(_row([f"`{element.name}`", element.unit or "–", element.doc]))
-    lines.append("")
-    return lines
+              "(a public contract):", ""]
+    columns = table.CSV_COLUMNS.elements
+    return lines + _table(["column", "unit", "meaning"],
+                          ([f"`{e.name}`", e.unit or "–", e.doc] for e in columns))
 
 
 def configuration_reference() -> str:
