@@ -141,7 +141,8 @@ def _source(element: Element) -> str:
     if source.scale is not None:
         text += f" × `{source.scale}`"
     if source.when is not None:
-        text += f", 0 unless `{source.when}`"
+        condition = source.when if source.equals is None else f'{source.when} = "{source.equals}"'
+        text += f", 0 unless `{condition}`"
     return text
 
 

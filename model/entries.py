@@ -99,13 +99,15 @@ class Source:
     ``key`` is a dotted configuration key (``robot.mass``) or a derived
     property of the configuration (``sample_period``); ``component`` picks one
     number of a pair or triple; the value is multiplied by the key ``scale``
-    names, and is 0 unless the boolean key ``when`` names is true.
+    names, and is 0 unless the boolean key ``when`` names is true (or, with
+    ``equals``, unless the key ``when`` names has that value).
     """
 
     key: str
     component: int | None = None
     scale: str | None = None
     when: str | None = None
+    equals: str | None = None
 
 
 @dataclass(frozen=True)

@@ -9,9 +9,9 @@ the simulation's CSV columns are derived from them.  Reordering an entry is
 an ABI change of the generated C.
 """
 
-from .table import (ADAPTIVE_LAWS, CONTROLLER_PARAMETERS, CONTROLLER_STATE, CSV_COLUMNS, MOTOR_PARAMETERS,
-                    PLANT_PARAMETERS, PLANT_STATE, POSE, REFERENCE, TRACKING_ERROR, VECTORS,
-                    VELOCITY, WHEELS)
+from .table import (ADAPTIVE_LAWS, CONTROLLER_PARAMETERS, CONTROLLER_STATE, CSV_COLUMNS,
+                    MOTOR_PARAMETERS, PLANT_PARAMETERS, PLANT_STATE, POSE, REFERENCE,
+                    TRACKING_ERROR, VECTORS, VELOCITY, WHEELS)
 
 __all__ = [
     "PLANT_STATE",

@@ -12,7 +12,6 @@ vectors :data:`model.names.CONTROLLER_PARAMETERS` and
 from __future__ import annotations
 
 from dataclasses import field, make_dataclass, replace
-from types import SimpleNamespace
 
 from . import names, table
 from .entries import Source, Vector
@@ -83,13 +82,6 @@ class _Derived:
         return 1.0 / rate if rate > 0 else self.sim.dt
 
     @property
-    def law(self) -> SimpleNamespace:
-        """Which adaptive law is selected: ``law.sigma`` is True for
-        ``adaptive.law = "sigma"`` (the ``when`` of the laws' parameters)."""
-        return SimpleNamespace(**{name: self.adaptive.law == name
-                                  for name in table.ADAPTIVE_LAWS})
-
-    @property
     def steps_per_sample(self) -> int:
         """Plant RK4 steps per controller sample (1 in continuous mode)."""
         return max(1, round(self.sample_period / self.sim.dt))
@@ -101,8 +93,10 @@ class _Derived:
             value = value[source.component]
         if source.scale is not None:
             value = value * self._lookup(source.scale)
-        if source.when is not None and not self._lookup(source.when):
-            value = 0.0
+        if source.when is not None:
+            switch = self._lookup(source.when)
+            if not (switch == source.equals if source.equals is not None else switch):
+                value = 0.0
         return float(value)
 
     def _lookup(self, dotted: str):

@@ -298,16 +298,17 @@ CONTROLLER_PARAMETERS = Vector("CONTROLLER_PARAMETERS", (
     Element("sample_period", "s", "controller period T_s", "sampled step only",
             guard=_POSITIVE_GUARD, source=_key("sample_period")),
     Element("sigma", "", "sigma-modification leakage", "0 = none (paper)",
-            guard=_NONNEGATIVE_GUARD, source=_key("adaptive.sigma", when="law.sigma")),
+            guard=_NONNEGATIVE_GUARD,
+            source=_key("adaptive.sigma", when="adaptive.law", equals="sigma")),
     Element("e_modification", "1/(m/s)", "e-modification leakage", "0 = none (paper)",
             guard=_NONNEGATIVE_GUARD,
-            source=_key("adaptive.e_modification", when="law.e_modification")),
+            source=_key("adaptive.e_modification", when="adaptive.law", equals="e_modification")),
     Element("dead_zone", "m/s, rad/s", "no adaptation while |s_i| <= dead_zone",
             "0 = none (paper)", guard=_NONNEGATIVE_GUARD,
-            source=_key("adaptive.dead_zone", when="law.dead_zone")),
+            source=_key("adaptive.dead_zone", when="adaptive.law", equals="dead_zone")),
     Element("projection_bound", "m/s^2, rad/s^2", "projection: no growth of gamma_i at or "
             "above it", "0 = none (paper)", guard=_NONNEGATIVE_GUARD,
-            source=_key("adaptive.projection_bound", when="law.projection")),
+            source=_key("adaptive.projection_bound", when="adaptive.law", equals="projection")),
 ), "controller parameters: what the controller knows (units: docs/configuration.md)")
 
 PLANT_PARAMETERS = Vector("PLANT_PARAMETERS", (
