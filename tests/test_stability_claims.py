@@ -89,6 +89,7 @@ def test_stability_claims_reaching_fails_when_disturbance_exceeds_switching_gain
     result, = claims.check_claims(weak, FAST, ["reaching_smc"])
     assert result["verdict"] == "FAIL"
     assert result["reevaluated_value"] > result["tolerance"]
+    assert all(h["holds"] for h in result["hypotheses"]) and result["counterexample_certified"]
     # With delta_i against s_i: s_i s_i' = (|delta_i| - K_i)|s_i|, largest at the
     # box's edge |s_i| = 10 eps.
     epsilon = weak.sliding.epsilon
