@@ -134,4 +134,5 @@ def test_readme_interpretation_robust_laws_meet_the_goal_and_paper_law_does_not(
     smc_voltage = {row[0]: float(row[6]) for row in table_rows("sweep")
                    if len(row) == 9 and row[1] == "SMC"}
     for preset in ("realistic", "paper"):
-        assert float(table[preset, "e_modification"]["median voltage TV [V/s]"]) > smc_voltage[preset]
+        for law in ("sigma", "e_modification", "projection"):
+            assert float(table[preset, law]["median voltage TV [V/s]"]) > smc_voltage[preset]
