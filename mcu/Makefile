@@ -1,7 +1,21 @@
-# Bare-metal Cortex-M4F firmware for QEMU mps2-an386, plus an x86 build of
-# the same application code. `make help` lists the targets.
+# Bare-metal Cortex-M firmware for QEMU's MPS2/MPS3 boards, plus an x86 build
+# of the same application code. One source tree; the board (memory map,
+# clock, architecture flags, QEMU machine) comes from board/$(TARGET)/ and the
+# controller precision from PRECISION. `make help` lists the targets.
 
+TARGET       ?= m4f
+include board/$(TARGET)/board.mk
+PRECISION    ?= $(firstword $(PRECISIONS))
+ifeq ($(filter $(PRECISION),$(PRECISIONS)),)
+$(error PRECISION=$(PRECISION) is not built for TARGET=$(TARGET) (one of: $(PRECISIONS)))
+endif
+# The Cortex-M4F float build keeps the historical build/; every other
+# target and precision gets its own folder.
+ifeq ($(TARGET)-$(PRECISION),m4f-float)
 BUILD        ?= build
+else
+BUILD        ?= build/$(TARGET)-$(PRECISION)
+endif
 ICOUNT_SHIFT ?= 0
 QEMU_TIMEOUT ?= 60
 
@@ -10,15 +24,16 @@ SIZE    := arm-none-eabi-size
 NM      := arm-none-eabi-nm
 HOSTCC  ?= gcc
 
-ARCH    := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
+ARCH    := $(BOARD_ARCH)
 WARN    := -Wall -Wextra -Wdouble-promotion -Werror=double-promotion
 CFLAGS  := $(ARCH) -O2 -g -std=c11 -ffunction-sections -fdata-sections \
            -fstack-usage -fcallgraph-info=su -fsingle-precision-constant \
-           $(WARN) -DMCU_TARGET -DMCU_ICOUNT_SHIFT=$(ICOUNT_SHIFT) -I. -MMD -MP
+           $(WARN) -DMCU_TARGET -DMCU_ICOUNT_SHIFT=$(ICOUNT_SHIFT) \
+           -DMCU_CPU_HZ=$(BOARD_CPU_HZ)u -I. -MMD -MP
 # nano newlib for memcpy/strlen and float libm only; no crt0 (startup.c is
 # ours), no nosys/rdimon (semihosting.c is ours), and no _sbrk anywhere so a
 # stray malloc fails at link time.
-LDFLAGS := $(ARCH) -T mcu.ld -nostartfiles --specs=nano.specs -Wl,--gc-sections
+LDFLAGS := $(ARCH) -L board/$(TARGET) -T mcu.ld -nostartfiles --specs=nano.specs -Wl,--gc-sections
 LDLIBS  := -lm
 
 HOSTCFLAGS := -O2 -g -std=c11 -Wall -Wextra -Wdouble-promotion \
@@ -48,11 +63,15 @@ $(BUILD)/%.o: %.c | $(BUILD)/demo
 
 $(BUILD)/demo/double_demo.o: CFLAGS := $(filter-out -Werror=double-promotion -Wdouble-promotion,$(CFLAGS))
 
-$(BUILD)/%.elf: $(BUILD)/demo/%.o $(CORE_OBJ) mcu.ld
+$(BUILD)/%.elf: $(BUILD)/demo/%.o $(CORE_OBJ) mcu.ld board/$(TARGET)/memory.ld $(BUILD)/board.env
 	$(CC) $(LDFLAGS) -Wl,-Map=$(BUILD)/$*.map -o $@ $(filter %.o,$^) $(LDLIBS)
 
 $(BUILD)/demo:
 	mkdir -p $@ $(BUILD)/host
+
+# run.sh reads the QEMU machine of an ELF from the board.env beside it.
+$(BUILD)/board.env: board/$(TARGET)/board.mk | $(BUILD)/demo
+	printf 'QEMU_MACHINE=%s\nQEMU_CPU=%s\n' '$(QEMU_MACHINE)' '$(QEMU_CPU)' > $@
 
 $(BUILD)/host/pi_demo: demo/pi_demo.c hal_host.c hostio_stdio.c print.c hal.h | $(BUILD)/demo
 	$(HOSTCC) $(HOSTCFLAGS) -o $@ $(filter %.c,$^) -lm
@@ -77,7 +96,7 @@ clean:
 
 # ---- Phase 2: generated controller --------------------------------------
 # GEN_DIR holds the generated float C (wmr_*.c/.h).
-GEN_DIR ?= ../generated/float
+GEN_DIR ?= ../generated/$(PRECISION)
 # The typed float ASMC API: exactly the three files its header asks for.
 GEN_ASMC_OBJ := $(BUILD)/gen/wmr_asmc_controller.o $(BUILD)/gen/wmr_controller.o \
                 $(BUILD)/gen/wmr_asmc_step.o $(BUILD)/bench/step_typed.o
@@ -101,13 +120,13 @@ $(BUILD)/gen/%.o: $(GEN_DIR)/%.c
 	@mkdir -p $(dir $@)
 	$(CC) $(filter-out -fsingle-precision-constant,$(CFLAGS)) -I$(GEN_DIR) -c $< -o $@
 
-$(BUILD)/step_bench.elf: $(BENCH_OBJ) $(CORE_OBJ) mcu.ld
+$(BUILD)/step_bench.elf: $(BENCH_OBJ) $(CORE_OBJ) mcu.ld board/$(TARGET)/memory.ld $(BUILD)/board.env
 	$(CC) $(LDFLAGS) -Wl,-Map=$(BUILD)/step_bench.map -o $@ $(filter %.o,$^) $(LDLIBS)
 
 PIL_OBJ := $(BUILD)/pil/replay_main.o $(BUILD)/pil/replay_reader.o \
            $(BUILD)/bench/step_handwritten.o $(BUILD)/bench/handwritten/asmc_step.o \
-           $(BUILD)/bench/step_raw_casadi.o $(GEN_ASMC_OBJ)
-$(BUILD)/pil_replay.elf: $(PIL_OBJ) $(CORE_OBJ) mcu.ld
+           $(GEN_ASMC_OBJ)
+$(BUILD)/pil_replay.elf: $(PIL_OBJ) $(CORE_OBJ) mcu.ld board/$(TARGET)/memory.ld $(BUILD)/board.env
 	$(CC) $(LDFLAGS) -Wl,-Map=$(BUILD)/pil_replay.map -o $@ $(filter %.o,$^) $(LDLIBS)
 
 $(BUILD)/control_task.o: CFLAGS += -I$(GEN_DIR)
@@ -116,7 +135,7 @@ CLOSED_OBJ := $(BUILD)/pil/closed_loop_main.o $(BUILD)/pil/plant_world.o $(BUILD
               $(BUILD)/gen/wmr_asmc_controller.o $(BUILD)/gen/wmr_controller.o \
               $(BUILD)/gen/wmr_asmc_step.o $(BUILD)/gen/wmr_plant_rk4.o \
               $(BUILD)/gen/wmr_reference_eight.o $(BUILD)/gen/wmr_reference_line.o
-$(BUILD)/pil_closed_loop.elf: $(CLOSED_OBJ) $(CORE_OBJ) mcu.ld
+$(BUILD)/pil_closed_loop.elf: $(CLOSED_OBJ) $(CORE_OBJ) mcu.ld board/$(TARGET)/memory.ld $(BUILD)/board.env
 	$(CC) $(LDFLAGS) -Wl,-Map=$(BUILD)/pil_closed_loop.map -o $@ $(filter %.o,$^) $(LDLIBS)
 
 PIL_ELFS := $(BUILD)/pil_replay.elf $(BUILD)/step_bench.elf $(BUILD)/pil_closed_loop.elf

@@ -1,4 +1,4 @@
-/* The few Cortex-M4 core registers this firmware touches. Hand-written
+/* The few Cortex-M core registers (common to ARMv7-M and ARMv8-M) this firmware touches. Hand-written
  * instead of CMSIS so that mcu/ has no third-party dependency. */
 #ifndef MCU_CM4_H
 #define MCU_CM4_H
@@ -27,8 +27,11 @@
 #define DWT_CTRL   CM4_REG(0xE0001000u)
 #define DWT_CYCCNT CM4_REG(0xE0001004u)
 
-/* QEMU mps2-an386 clocks the core (and SysTick with CLKSOURCE=1) at 25 MHz. */
+/* The core clock (and SysTick's with CLKSOURCE=1) as QEMU models the board,
+ * set by board/<target>/board.mk; mps2-an386 runs at 25 MHz. */
+#ifndef MCU_CPU_HZ
 #define MCU_CPU_HZ 25000000u
+#endif
 
 static inline void cm4_dsb_isb(void)
 {

@@ -1,13 +1,6 @@
-/* QEMU mps2-an386 (Cortex-M4F): ZBT SSRAM1 at 0x00000000 plays the flash
- * (QEMU fetches the initial SP/PC from 0x0), ZBT SSRAM2&3 at 0x20000000 is
- * the data RAM. Both are 4 MiB in QEMU (hw/arm/mps2.c); a real part is far
- * smaller, which is why `make report` prints the sizes actually used. */
-
-MEMORY
-{
-    FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 4M
-    RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
-}
+/* One linker script for every board: the board's memory map comes from
+ * board/<target>/memory.ld (found through -L board/<target>). */
+INCLUDE memory.ld
 
 /* Deliberately modest so the report shows a budget a real MCU could meet;
  * painted at reset so firmware can report its high-water mark. */

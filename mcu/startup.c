@@ -1,4 +1,4 @@
-/* Reset and exception entry for the Cortex-M4F on QEMU mps2-an386. */
+/* Reset and exception entry for every Cortex-M board (board/<target>/). */
 #include <stdint.h>
 
 #include "cm4.h"
@@ -112,6 +112,7 @@ static void __attribute__((noreturn, used)) reset_c(void)
  * granted full access; otherwise the first float op is a UsageFault. */
 __attribute__((naked, noreturn)) void Reset_Handler(void)
 {
+#if defined(__ARM_FP)
     __asm volatile(
         "ldr r0, =0xE000ED88\n\t"   /* SCB->CPACR */
         "ldr r1, [r0]\n\t"
@@ -120,4 +121,8 @@ __attribute__((naked, noreturn)) void Reset_Handler(void)
         "dsb\n\t"
         "isb\n\t"
         "b reset_c\n\t");
+#else
+    /* No FPU (Cortex-M3, soft float): nothing to grant. */
+    __asm volatile("b reset_c\n\t");
+#endif
 }

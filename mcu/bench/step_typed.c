@@ -1,12 +1,22 @@
 /* The typed generated API, as firmware calls it. Replay forces the
  * recorded controller state into the caller-owned struct before each step
  * (its fields are public by design) so every sample is compared on exactly
- * the inputs the double model saw, without float drift accumulating. */
-#include <string.h>
+ * the inputs the double model saw, without float drift accumulating.
+ *
+ * The replay's inputs and outputs are float (replay_format.h); the double
+ * build (GEN_DIR=../generated/double, e.g. on the Cortex-M7's
+ * double-precision FPU) widens them into real_t buffers first, outside the
+ * step, and the float build passes them straight through. */
+#include <stddef.h>
 
 #include "step_under_test.h"
 #include "wmr_asmc_controller.h"
+#include "wmr_dimensions.h"
 #include "wmr_input_guard.h"
+
+/* The precision of the generated API this file is built against. */
+typedef __typeof__(((wmr_controller_output *)0)->torque[0]) real_t;
+#define REAL_IS_FLOAT (sizeof(real_t) == sizeof(float))
 
 static wmr_asmc_controller s_controller;
 static const float *s_parameters; /* what s_controller was initialised with */
@@ -14,25 +24,45 @@ static const float *s_parameters; /* what s_controller was initialised with */
 static wmr_controller_output s_out;
 static int s_status;
 
+/* values as real_t: the float build's pointer itself, the double build's
+ * widened copy in buffer (n elements). */
+static const real_t *as_real(const float *values, real_t *buffer, size_t n)
+{
+    if (REAL_IS_FLOAT) {
+        return (const real_t *)(const void *)values;
+    }
+    for (size_t i = 0; i < n; ++i) {
+        buffer[i] = (real_t)values[i];
+    }
+    return buffer;
+}
+
 /* What the bench times: state forcing (4 stores) and the API call. */
 void step_typed_core(void *arg)
 {
     const step_call_t *c = arg;
+    static real_t pose[WMR_NPOSE], velocity[WMR_NVELOCITY], reference[WMR_NREF];
     s_controller.integral_v = c->input->state[0];
     s_controller.integral_w = c->input->state[1];
     s_controller.gamma_1 = c->input->state[2];
     s_controller.gamma_2 = c->input->state[3];
-    s_status = wmr_asmc_controller_step(&s_controller, c->input->pose, c->input->velocity,
-                                        c->input->reference, &s_out);
+    s_status = wmr_asmc_controller_step(&s_controller, as_real(c->input->pose, pose, WMR_NPOSE),
+                                        as_real(c->input->velocity, velocity, WMR_NVELOCITY),
+                                        as_real(c->input->reference, reference, WMR_NREF),
+                                        &s_out);
 }
 
-/* The input guard alone (all 40 elements, parameters included, as the
- * typed step runs it every sample), to show where the typed step's time goes. */
+/* The input guard alone (every element, parameters included, as the typed
+ * step runs it every sample), to show where the typed step's time goes. */
 void step_guard_only(void *arg)
 {
     const step_call_t *c = arg;
-    s_status = wmr_controller_check_inputs(c->input->pose, c->input->velocity,
-                                           c->input->reference, c->input->state, c->parameters);
+    real_t pose[WMR_NPOSE], velocity[WMR_NVELOCITY], reference[WMR_NREF], state[WMR_NZ];
+    real_t parameters[WMR_NP_CONTROLLER];
+    s_status = wmr_controller_check_inputs(
+        as_real(c->input->pose, pose, WMR_NPOSE), as_real(c->input->velocity, velocity, WMR_NVELOCITY),
+        as_real(c->input->reference, reference, WMR_NREF), as_real(c->input->state, state, WMR_NZ),
+        as_real(c->parameters, parameters, WMR_NP_CONTROLLER));
 }
 
 /* The per-sample fast test inlined in the typed step (a good sample pays
@@ -40,8 +70,14 @@ void step_guard_only(void *arg)
 void step_typed_fast_guard_only(void *arg)
 {
     const step_call_t *c = arg;
-    s_status = wmr_inputs_plainly_valid(c->input->pose, c->input->velocity,
-                                        c->input->reference, c->input->state, c->parameters)
+    real_t pose[WMR_NPOSE], velocity[WMR_NVELOCITY], reference[WMR_NREF], state[WMR_NZ];
+    real_t parameters[WMR_NP_CONTROLLER];
+    s_status = wmr_inputs_plainly_valid(
+                   as_real(c->input->pose, pose, WMR_NPOSE),
+                   as_real(c->input->velocity, velocity, WMR_NVELOCITY),
+                   as_real(c->input->reference, reference, WMR_NREF),
+                   as_real(c->input->state, state, WMR_NZ),
+                   as_real(c->parameters, parameters, WMR_NP_CONTROLLER))
                    ? WMR_STATUS_OK : -1;
 }
 
@@ -53,8 +89,18 @@ int step_typed_status(void)
 void step_typed_prepare(const float *parameters, const float gamma0[2])
 {
     if (s_parameters != parameters) {
-        (void)wmr_asmc_controller_init(&s_controller, parameters, gamma0);
+        real_t wide[WMR_NP_CONTROLLER], gamma[2];
+        (void)wmr_asmc_controller_init(&s_controller,
+                                       as_real(parameters, wide, WMR_NP_CONTROLLER),
+                                       as_real(gamma0, gamma, 2));
         s_parameters = parameters;
+    }
+}
+
+static void narrow(float *to, const real_t *from, size_t n)
+{
+    for (size_t i = 0; i < n; ++i) {
+        to[i] = (float)from[i];
     }
 }
 
@@ -64,16 +110,15 @@ void step_generated(void *arg)
     replay_output_t *o = c->output;
     step_typed_prepare(c->parameters, &c->input->state[2]);
     step_typed_core(arg);
-    const wmr_controller_output out = s_out;
     o->status = s_status;
-    memcpy(o->torque, out.torque, sizeof o->torque);
-    memcpy(o->voltage, out.voltage, sizeof o->voltage);
-    memcpy(o->surface, out.surface, sizeof o->surface);
-    memcpy(o->velocity_error, out.velocity_error, sizeof o->velocity_error);
-    memcpy(o->tracking_error, out.tracking_error, sizeof o->tracking_error);
-    o->saturated = (float)out.saturated;
-    o->state_next[0] = s_controller.integral_v;
-    o->state_next[1] = s_controller.integral_w;
-    o->state_next[2] = s_controller.gamma_1;
-    o->state_next[3] = s_controller.gamma_2;
+    narrow(o->torque, s_out.torque, WMR_NWHEELS);
+    narrow(o->voltage, s_out.voltage, WMR_NWHEELS);
+    narrow(o->surface, s_out.surface, WMR_NWHEELS);
+    narrow(o->velocity_error, s_out.velocity_error, WMR_NWHEELS);
+    narrow(o->tracking_error, s_out.tracking_error, WMR_NQE);
+    o->saturated = (float)s_out.saturated;
+    o->state_next[0] = (float)s_controller.integral_v;
+    o->state_next[1] = (float)s_controller.integral_w;
+    o->state_next[2] = (float)s_controller.gamma_1;
+    o->state_next[3] = (float)s_controller.gamma_2;
 }

@@ -1,0 +1,12 @@
+# Cortex-M55 on QEMU mps3-an547 (SSE-300), FPU with double precision (and
+# MVE, unused: the generated code is scalar), Secure state as at reset.
+BOARD_TITLE   := Cortex-M55 (mps3-an547)
+QEMU_MACHINE  := mps3-an547
+QEMU_CPU      := cortex-m55
+BOARD_ARCH    := -mcpu=cortex-m55 -mthumb -mfloat-abi=hard
+BOARD_CPU_HZ  := 32000000
+# Alif Ensemble class Cortex-M55 [Hz].
+REPORT_CPU_HZ := 160000000
+LLVM_TRIPLE   := thumbv8.1m.main-none-eabihf
+LLVM_MCPU     := cortex-m55
+PRECISIONS    := float
