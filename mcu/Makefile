@@ -42,7 +42,7 @@ HOSTCFLAGS := -O2 -g -std=c11 -Wall -Wextra -Wdouble-promotion \
 CORE_SRC := startup.c semihosting.c hostio_semihost.c print.c stack.c \
             hal_qemu.c cycles.c
 CORE_OBJ := $(CORE_SRC:%.c=$(BUILD)/%.o)
-APPS     := pi_demo cycles_test double_demo file_echo faults
+APPS     := pi_demo cycles_test double_demo file_echo faults cycle_loops
 ELFS     := $(APPS:%=$(BUILD)/%.elf)
 # Firmware that must pass check_no_double.sh (double_demo exists to fail it).
 FLOAT_ELFS := $(BUILD)/pi_demo.elf $(BUILD)/cycles_test.elf $(BUILD)/file_echo.elf

@@ -11,3 +11,8 @@ REPORT_CPU_HZ := 160000000
 LLVM_TRIPLE   := thumbv8m.main-none-eabihf
 LLVM_MCPU     := cortex-m33
 PRECISIONS    := float
+# Cycles added per taken branch, call or return: ARM publishes no cycle
+# table for the M33; taken as the M4's 2 (its pipeline is 3 stages too).
+BRANCH_REFILL := 2
+# Words a load/store multiple moves per cycle (TRM: LDM/STM/PUSH/POP 1 + N).
+TRANSFER_WORDS_PER_CYCLE := 1

@@ -11,3 +11,8 @@ REPORT_CPU_HZ := 168000000
 LLVM_TRIPLE   := thumbv7em-none-eabihf
 LLVM_MCPU     := cortex-m4
 PRECISIONS    := float
+# Cycles added per taken branch, call or return: the pipeline refill P of the
+# Cortex-M3/M4 TRM instruction timing tables (1 to 3 cycles), taken as 2.
+BRANCH_REFILL := 2
+# Words a load/store multiple moves per cycle (TRM: LDM/STM/PUSH/POP 1 + N).
+TRANSFER_WORDS_PER_CYCLE := 1

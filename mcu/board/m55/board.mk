@@ -10,3 +10,8 @@ REPORT_CPU_HZ := 160000000
 LLVM_TRIPLE   := thumbv8.1m.main-none-eabihf
 LLVM_MCPU     := cortex-m55
 PRECISIONS    := float
+# Cycles added per taken branch, call or return: ARM publishes no cycle
+# table for the M55 (4 stages, with a small branch cache); taken as the M4's 2.
+BRANCH_REFILL := 2
+# Words a load/store multiple moves per cycle (TRM: LDM/STM/PUSH/POP 1 + N).
+TRANSFER_WORDS_PER_CYCLE := 1

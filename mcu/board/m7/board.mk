@@ -11,3 +11,9 @@ REPORT_CPU_HZ := 216000000
 LLVM_TRIPLE   := thumbv7em-none-eabihf
 LLVM_MCPU     := cortex-m7
 PRECISIONS    := float double
+# Cycles added per taken branch, call or return: the M7 predicts branches
+# (branch target address cache), so a warm, predicted taken branch costs no
+# refill; a mispredicted one costs several cycles, which this does not see.
+BRANCH_REFILL := 0
+# Words a load/store multiple moves per cycle: the M7's 64-bit data path.
+TRANSFER_WORDS_PER_CYCLE := 2
