@@ -48,17 +48,20 @@ ELFS     := $(APPS:%=$(BUILD)/%.elf)
 FLOAT_ELFS := $(BUILD)/pi_demo.elf $(BUILD)/cycles_test.elf $(BUILD)/file_echo.elf
 
 .SECONDARY:
-.PHONY: all host run-% report check-double clean help
+.PHONY: all host run-% report resources check-double clean help
 all: $(ELFS) $(BUILD)/host/pi_demo
 
 help:
 	@echo "make                 build all firmware (build/*.elf) and the host demo"
 	@echo "make run-NAME        run build/NAME.elf in QEMU; exit status = firmware verdict"
 	@echo "                     (ARGS='...' passes a command line to the firmware)"
-	@echo "make report          flash/RAM, stack (static + painted), double-free check"
+	@echo "make report          the target table: every board and precision, instructions,"
+	@echo "                     estimated cycles, flash, stack, replay error (target_table.py)"
+	@echo "make resources       flash/RAM, stack (static + painted), double-free check"
+	@echo "make TARGET=m7 PRECISION=double pil   the PIL firmware for another board (board/)"
 	@echo "make check-double    check_no_double.sh on the float firmware"
 
-$(BUILD)/%.o: %.c | $(BUILD)/demo
+$(BUILD)/%.o: %.c board/$(TARGET)/board.mk | $(BUILD)/demo
 	$(CC) $(CFLAGS) -c $< -o $@
 
 $(BUILD)/demo/double_demo.o: CFLAGS := $(filter-out -Werror=double-promotion -Wdouble-promotion,$(CFLAGS))
@@ -86,7 +89,12 @@ run-%: $(BUILD)/%.elf
 check-double: $(FLOAT_ELFS)
 	@for f in $^; do NM=$(NM) ./check_no_double.sh $$f || exit 1; done
 
-report: $(FLOAT_ELFS)
+# The project's venv when there is one (the table imports wmr_asmc).
+PYTHON ?= $(if $(wildcard ../.venv/bin/python),../.venv/bin/python,python3)
+report:
+	@$(PYTHON) -m wmr_asmc.mcu.target_table
+
+resources: $(FLOAT_ELFS)
 	@BUILD=$(BUILD) ICOUNT_SHIFT=$(ICOUNT_SHIFT) ./report.sh $(FLOAT_ELFS)
 
 clean:
@@ -106,17 +114,17 @@ BENCH_OBJ := $(BUILD)/bench/step_bench.o $(BUILD)/bench/step_handwritten.o \
              $(BUILD)/pil/replay_reader.o $(GEN_ASMC_OBJ)
 
 $(BUILD)/bench/%.o $(BUILD)/pil/%.o: CFLAGS += -Ipil -Ibench -I$(GEN_DIR) -I$(GEN_DIR)/..
-$(BUILD)/bench/%.o: bench/%.c
+$(BUILD)/bench/%.o: bench/%.c board/$(TARGET)/board.mk
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
-$(BUILD)/pil/%.o: pil/%.c
+$(BUILD)/pil/%.o: pil/%.c board/$(TARGET)/board.mk
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
 # Generated code: same flags, its own warnings are the generator's business
 # but double promotion stays an error; without -fsingle-precision-constant,
 # so a double literal the float build let through would show in the no-double
 # check instead of being silently narrowed.
-$(BUILD)/gen/%.o: $(GEN_DIR)/%.c
+$(BUILD)/gen/%.o: $(GEN_DIR)/%.c board/$(TARGET)/board.mk
 	@mkdir -p $(dir $@)
 	$(CC) $(filter-out -fsingle-precision-constant,$(CFLAGS)) -I$(GEN_DIR) -c $< -o $@
 

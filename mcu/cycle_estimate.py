@@ -21,7 +21,13 @@ Method, per call of the function (entry to return, nothing of the caller):
    per taken control transfer (branch, call, return) found in the path; it
    charges a call 100 cycles, so a call is given to it as a one-cycle nop
    (the TRM's BL is 1 + P).
-5. LLVM's Cortex-M models issue a load or store multiple (PUSH, POP, LDM,
+5. ARMv8-M floating-point instructions LLVM 14's model cannot time (VSEL,
+   VMAXNM, VMINNM, VRINT, VCVTA/N/P/M) are timed as the one-cycle VADD, VABS
+   or VCVT of the same registers; where the model has no IT (LLVM 14's
+   Cortex-M7), an IT block is timed as a nop and its instructions
+   unconditional; any other instruction a model cannot time is timed as a
+   one-cycle nop, and Program.stand_ins lists them.
+6. LLVM's Cortex-M models issue a load or store multiple (PUSH, POP, LDM,
    STM, VPUSH, VPOP, VLDM, VSTM) in one cycle whatever its length, where the
    TRM has 1 + N for N words: the missing words are added (N per store;
    N - 1 per load, which the model already gives a latency of 2), divided by
@@ -42,7 +48,7 @@ from functools import cached_property
 from pathlib import Path
 
 __all__ = ["BOARDS", "Board", "Program", "StepCost", "board", "boards", "estimate_calls",
-           "trace_calls"]
+           "executed_addresses", "executed_blocks", "register_words", "trace_calls"]
 
 #: Folder of the board files (board/<target>/board.mk, memory.ld).
 BOARDS = Path(__file__).resolve().parent / "board"
@@ -62,6 +68,7 @@ class Board:
     llvm_triple: str
     llvm_mcpu: str
     precisions: tuple[str, ...]
+    fpu_double: bool     # a double-precision FPU (the no-double check does not apply)
     branch_refill: int   # cycles added per taken branch, call or return
     transfer_words_per_cycle: int  # words a load/store multiple moves per cycle
 
@@ -78,6 +85,7 @@ def board(target: str) -> Board:
                  cpu_hz=int(values["BOARD_CPU_HZ"]), report_hz=int(values["REPORT_CPU_HZ"]),
                  llvm_triple=values["LLVM_TRIPLE"], llvm_mcpu=values["LLVM_MCPU"],
                  precisions=tuple(values["PRECISIONS"].split()),
+                 fpu_double=values["FPU_DOUBLE"] == "yes",
                  branch_refill=int(values["BRANCH_REFILL"]),
                  transfer_words_per_cycle=int(values["TRANSFER_WORDS_PER_CYCLE"]))
 
@@ -105,23 +113,24 @@ class Instruction:
     function: str
     library: bool    # linked from an archive (libm, libgcc, libc)
     extra_cycles: int  # what the LLVM model misses (load/store multiple)
+    branch_target: int | None  # a direct branch's or call's destination
+    transfers_control: bool    # a branch, call or return (a write of the PC)
 
-    @property
-    def transfers_control(self) -> bool:
-        """A branch, call or return (a write of the PC)."""
-        operands = self.text[len(self.mnemonic):]
-        if _BRANCH.match(self.mnemonic):
-            return True
-        if re.match(r"^(pop|ldm|ldmia)(\.w)?$", self.mnemonic):
-            return "pc" in operands
-        return bool(re.match(r"^(ldr|mov)(\.w)?$", self.mnemonic)) and \
-            operands.strip().startswith("pc,")
+
+
+def _transfers_control(mnemonic: str, operands: str) -> bool:
+    """A branch, call or return (a write of the PC)."""
+    if _BRANCH.match(mnemonic):
+        return True
+    if re.match(r"^(pop|ldm|ldmia)(\.w)?$", mnemonic):
+        return "pc" in operands
+    return bool(re.match(r"^(ldr|mov)(\.w)?$", mnemonic)) and operands.startswith("pc,")
 
 
 _MULTIPLE = re.compile(r"^(v?push|v?pop|ldm\w*|stm\w*|vldm\w*|vstm\w*)(\.w)?$")
 
 
-def _words(register_list: str) -> int:
+def register_words(register_list: str) -> int:
     """32-bit words in a register list such as ``{r4, r5, lr}`` or ``{d8, d9}``."""
     words = 0
     for item in re.findall(r"[a-z]+\d*(?:-[a-z]+\d+)?", register_list):
@@ -132,10 +141,10 @@ def _words(register_list: str) -> int:
 
 
 def _extra_cycles(mnemonic: str, operands: str, words_per_cycle: int) -> int:
-    """Cycles the LLVM model misses on a load/store multiple (see step 5)."""
+    """Cycles the LLVM model misses on a load/store multiple (see step 6)."""
     if not _MULTIPLE.match(mnemonic) or "{" not in operands:
         return 0
-    words = -(-_words(operands[operands.index("{"):]) // words_per_cycle)
+    words = -(-register_words(operands[operands.index("{"):]) // words_per_cycle)
     loads = mnemonic.startswith(("pop", "vpop", "ldm", "vldm"))
     return max(words - 1, 0) if loads else words
 
@@ -158,16 +167,22 @@ class Program:
         for line in dump.splitlines():
             head = _FUNCTION.match(line)
             if head:
-                function = head.group(2)
+                if not head.group(2).startswith("$"):   # not a mapping symbol
+                    function = head.group(2)
                 continue
             body = _LINE.match(line)
             if body:
                 mnemonic = body.group(2)
                 operands = (body.group(3) or "").split("@")[0].strip()
                 rows.append((int(body.group(1), 16), mnemonic, operands, function))
+        #: Mnemonics the board's model could not time, timed by a stand-in.
+        self.stand_ins: set[str] = set()
         self.instructions: dict[int, Instruction] = {}
         for (address, mnemonic, operands, name), following in zip(rows, rows[1:] + [None]):
             size = following[0] - address if following is not None else 2
+            destination = re.search(r"0x([0-9a-f]+) <", operands)
+            branch_target = int(destination.group(1), 16) if destination and \
+                _BRANCH.match(mnemonic) else None
             if _BRANCH.match(mnemonic) and mnemonic not in ("bx", "blx") or \
                     mnemonic.startswith(("bx", "blx")) and "0x" in operands:
                 operands = _TARGET.sub("target", operands)
@@ -180,7 +195,31 @@ class Program:
             library = any(lo <= address < hi for lo, hi in libraries)
             extra = _extra_cycles(mnemonic, operands, target.transfer_words_per_cycle)
             self.instructions[address] = Instruction(address, size, mnemonic, text, name,
-                                                     library, extra)
+                                                     library, extra, branch_target,
+                                                     _transfers_control(mnemonic, operands))
+
+    def reachable_functions(self, name: str, depth: int | None = None) -> set[str]:
+        """``name`` and every function its direct branches and calls reach
+        (within ``depth`` calls; all of them by default)."""
+        entry = {i.function: i.address for i in sorted(self.instructions.values(),
+                                                        key=lambda i: -i.address)}
+        by_function: dict[str, list[Instruction]] = {}
+        for instruction in self.instructions.values():
+            by_function.setdefault(instruction.function, []).append(instruction)
+        seen, todo = set(), [(name, 0)]
+        while todo:
+            function, level = todo.pop()
+            if function in seen:
+                continue
+            seen.add(function)
+            if depth is not None and level >= depth:
+                continue
+            for instruction in by_function.get(function, []):
+                target = self.instructions.get(instruction.branch_target)
+                if target is not None and target.function != function and \
+                        entry[target.function] == target.address:
+                    todo.append((target.function, level + 1))
+        return seen
 
     def symbol(self, name: str) -> int:
         """Entry address of function ``name`` (Thumb bit clear)."""
@@ -197,9 +236,9 @@ _EXEC = re.compile(r"^Trace \d+: (0x[0-9a-f]+) \[[0-9a-f]+/([0-9a-f]+)/")
 _REWOUND = re.compile(r"rewound execution of TB to ([0-9a-f]+)")
 
 
-def executed_addresses(log: Path):
-    """Yield every executed instruction address, in order, from a QEMU
-    ``-d in_asm,exec,nochain`` log."""
+def executed_blocks(log: Path):
+    """Yield the addresses of every executed block, in order, from a QEMU
+    ``-d in_asm,exec,nochain`` log (a block QEMU rewound is cut there)."""
     blocks: dict[str, list[int]] = {}
     pending: list[int] = []
     current: list[int] = []
@@ -217,7 +256,8 @@ def executed_addresses(log: Path):
                 reading = False
             executed = _EXEC.match(line)
             if executed:
-                yield from current
+                if current:
+                    yield current
                 host, pc = executed.group(1), int(executed.group(2), 16)
                 if pending and pending[0] == pc:
                     blocks[host], pending = pending, []
@@ -227,27 +267,35 @@ def executed_addresses(log: Path):
             if rewound and current:
                 stop = int(rewound.group(1), 16)
                 current = current[:current.index(stop)] if stop in current else current
-    yield from current
+    if current:
+        yield current
+
+
+def executed_addresses(log: Path):
+    """Yield every executed instruction address, in order (see executed_blocks)."""
+    for block in executed_blocks(log):
+        yield from block
 
 
 def trace_calls(program: Program, function: str, log: Path) -> list[tuple[int, ...]]:
     """The executed path of every call of ``function``: its addresses from the
-    entry to the last instruction before control is back at the caller."""
+    entry to the last instruction before control is back at the caller.
+    A function's entry and the return address both start a block."""
     entry = program.symbol(function)
     calls, path, back, previous = [], None, None, None
-    for address in executed_addresses(log):
+    for block in executed_blocks(log):
         if path is None:
-            if address == entry and previous is not None:
+            if block[0] == entry and previous is not None:
                 caller = program.instructions[previous]
                 back = caller.address + caller.size   # where the call returns
-                path = [address]
-            previous = address
+                path = list(block)
+            previous = block[-1]
             continue
-        if address == back:
+        if block[0] == back:
             calls.append(tuple(path))
-            path, previous = None, address
+            path, previous = None, block[-1]
             continue
-        path.append(address)
+        path.extend(block)
     return calls
 
 
@@ -261,19 +309,70 @@ class StepCost:
     taken_transfers: int     # taken branches, calls and returns
 
 
+#: Instructions a board's LLVM 14 model has no timing for (ARMv8-M
+#: floating point in the Cortex-M4 model that it also uses for the M33 and
+#: M55; a few in the Cortex-M7 model), and the instruction of the same
+#: registers each is timed as instead.
+_STAND_INS = [(re.compile(r"^(vsel\w\w|vmaxnm|vminnm)(\.f(32|64))"), r"vadd\2"),
+              (re.compile(r"^vrint\w(\.f(32|64))"), r"vabs\1"),
+              (re.compile(r"^vcvt[anpm](\.[su]32\.f(32|64))"), r"vcvt\1")]
+_UNSUPPORTED = re.compile(r"unsupported instruction.*\n.*instruction:\s*(\S+)")
+
+
+def _stand_in(text: str) -> str:
+    """The instruction ``text`` is timed as: the same-registers form of
+    _STAND_INS, else a one-cycle nop."""
+    for pattern, replacement in _STAND_INS:
+        if pattern.match(text):
+            return pattern.sub(replacement, text, count=1)
+    return "nop"
+
+
+_CONDITIONAL = re.compile(rf"^(\w*)({_CONDITIONS})((?:\.[\w.]+)?)(\s|$)")
+
+
+def _without_it(lines: list[str]) -> list[str]:
+    """An IT block as a one-cycle nop and unconditional instructions, for a
+    model without IT (LLVM 14's Cortex-M7): the M7 folds IT, and a skipped
+    instruction still takes its issue slot."""
+    out, pending = [], 0
+    for line in lines:
+        mnemonic = line.split()[0]
+        if re.match(r"^it[te]*$", mnemonic):
+            out.append("nop")
+            pending = len(mnemonic) - 1
+            continue
+        if pending:
+            pending -= 1
+            line = _CONDITIONAL.sub(r"\1\3\4", line, count=1)
+        out.append(line)
+    return out
+
+
 def _mca_cycles(program: Program, sequences: list[tuple[int, ...]]) -> list[int]:
     """llvm-mca's total cycles, iterations 1, of each straight-line sequence."""
     if not sequences:
         return []
-    text = []
-    for index, sequence in enumerate(sequences):
-        text.append(f"# LLVM-MCA-BEGIN block{index}")
-        text.extend(program.instructions[a].text for a in sequence)
-        text.append("# LLVM-MCA-END")
-    done = subprocess.run(["llvm-mca", f"-mtriple={program.board.llvm_triple}",
-                           f"-mcpu={program.board.llvm_mcpu}", "-iterations=1",
-                           "-all-views=false", "-summary-view"],
-                          input="\n".join(text) + "\n", capture_output=True, text=True)
+    unsupported: set[str] = set()   # mnemonics the board's model cannot time
+    while True:
+        text = []
+        for index, sequence in enumerate(sequences):
+            text.append(f"# LLVM-MCA-BEGIN block{index}")
+            lines = [program.instructions[address].text for address in sequence]
+            if any(re.match(r"^it[te]*$", m) for m in unsupported):
+                lines = _without_it(lines)
+            text.extend(_stand_in(line) if line.split()[0] in unsupported else line
+                        for line in lines)
+            text.append("# LLVM-MCA-END")
+        done = subprocess.run(["llvm-mca", f"-mtriple={program.board.llvm_triple}",
+                               f"-mcpu={program.board.llvm_mcpu}", "-iterations=1",
+                               "-all-views=false", "-summary-view"],
+                              input="\n".join(text) + "\n", capture_output=True, text=True)
+        missing = _UNSUPPORTED.search(done.stderr)
+        if done.returncode == 0 or not missing or missing.group(1) in unsupported:
+            break
+        unsupported.add(missing.group(1))
+    program.stand_ins |= unsupported
     if done.returncode != 0:
         raise RuntimeError(f"llvm-mca failed: {done.stderr.strip()[:2000]}")
     cycles = [int(c) for c in re.findall(r"^Total Cycles:\s+(\d+)", done.stdout, re.M)]

@@ -11,7 +11,7 @@ from wmr_asmc.model import functions, limits
 from wmr_asmc.model import names
 from wmr_asmc.model.config import scenario
 
-from test_mcu_toolchain import MCU
+from helpers.mcu import MCU
 
 from wmr_asmc.mcu.pil import replay_io
 

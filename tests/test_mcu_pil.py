@@ -14,7 +14,7 @@ import pytest
 
 from wmr_asmc.model.config import scenario
 
-from test_mcu_toolchain import BUILD, MCU, kv, run_fw
+from helpers.mcu import BUILD, MCU, kv, run_fw
 
 from wmr_asmc.mcu.pil import replay_io
 

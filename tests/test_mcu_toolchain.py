@@ -5,30 +5,10 @@ a missing toolchain is a failure)."""
 import re
 import struct
 import subprocess
-from pathlib import Path
 
 import pytest
 
-MCU = Path(__file__).resolve().parent.parent / "mcu"
-BUILD = MCU / "build"
-
-
-def run_fw(name, *args, timeout_s=20):
-    """Run build/NAME.elf in QEMU via mcu/run.sh; returns (status, stdout)."""
-    proc = subprocess.run(
-        ["./run.sh", str(BUILD / f"{name}.elf"), *args],
-        cwd=MCU, capture_output=True, text=True,
-        env={"PATH": "/usr/bin:/bin", "QEMU_TIMEOUT": str(timeout_s)},
-        timeout=timeout_s + 15,
-    )
-    return proc.returncode, proc.stdout
-
-
-def kv(out, key):
-    m = re.search(rf"^{key}=(\S+)$", out, re.M)
-    assert m, f"{key}= not in output:\n{out}"
-    return m.group(1)
-
+from helpers.mcu import BUILD, MCU, kv, run_fw
 
 @pytest.fixture(scope="module", autouse=True)
 def firmware():
@@ -132,8 +112,8 @@ def test_cycles_counter_measures_known_code_within_half_instruction():
     assert abs(int(kv(out, "nops_single_milli_insn")) - 1000_000) <= 40_000
 
 
-def test_report_lists_resources_and_passes_checks():
-    proc = subprocess.run(["make", "-C", str(MCU), "-s", "report"], capture_output=True, text=True)
+def test_resources_lists_flash_ram_stack_and_passes_checks():
+    proc = subprocess.run(["make", "-C", str(MCU), "-s", "resources"], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     out = proc.stdout
     for key in ("flash_bytes", "ram_static_bytes", "stack_static_worst_bytes",

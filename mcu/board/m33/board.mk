@@ -16,3 +16,5 @@ PRECISIONS    := float
 BRANCH_REFILL := 2
 # Words a load/store multiple moves per cycle (TRM: LDM/STM/PUSH/POP 1 + N).
 TRANSFER_WORDS_PER_CYCLE := 1
+# No double-precision FPU: the float build must link no double arithmetic.
+FPU_DOUBLE := no

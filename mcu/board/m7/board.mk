@@ -17,3 +17,6 @@ PRECISIONS    := float double
 BRANCH_REFILL := 0
 # Words a load/store multiple moves per cycle: the M7's 64-bit data path.
 TRANSFER_WORDS_PER_CYCLE := 2
+# A double-precision FPU: double runs in hardware, and newlib's float libm
+# for it (sinf, cosf) computes in double, so the no-double check does not apply.
+FPU_DOUBLE := yes

@@ -1,0 +1,300 @@
+"""One table of the typed ASMC step on every QEMU Cortex-M target.
+
+For each board (mcu/board/<target>) and each precision it builds: the PIL
+replay of the paper and realistic "eight" runs (every 1 kHz sample) against
+the host double controller, the cycle estimate of ``wmr_asmc_controller_step``
+alone, entry to return (cycle_estimate.py, on every ``stride``-th sample), the
+controller's flash (every function its step reaches, libm and libgcc
+included), its static stack bound (GCC's call-graph frames, plus the library
+frames read from their prologues) and the no-heap and no-double checks. On
+the Cortex-M4F it also cross-checks the estimate against the TRM's cycle
+counts of the cycle_loops firmware.
+
+    python -m wmr_asmc.mcu.target_table [--target NAME ...] [--stride N] [--readme]
+
+``make -C mcu report`` runs it; ``--readme`` writes the README block.
+"""
+from __future__ import annotations
+
+import argparse
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import cycle_estimate, stack_graph, trm_cycles
+from .pil import replay_io
+
+__all__ = ["BLOCK", "CONTROL_RATE_HZ", "STEP", "Row", "cross_check", "main", "measure",
+           "no_double", "render", "rows_to_measure"]
+
+MCU = Path(__file__).resolve().parent
+#: README block the table is written to.
+BLOCK = "mcu-targets"
+#: The function under test.
+STEP = "wmr_asmc_controller_step"
+CONTROL_RATE_HZ = 1000.0
+PRESETS = ("paper", "realistic")
+#: Replay tolerance on the torques, relative to the run's max |tau| of the
+#: double model: float arithmetic and float libm against double; the double
+#: build sees the same float32 inputs and writes float32 outputs, hence 1e-6.
+TOLERANCE = {"float": 1e-4, "double": 1e-6}
+_HEAP = {"malloc", "free", "calloc", "realloc", "_malloc_r", "_free_r", "_sbrk", "_sbrk_r"}
+
+
+@dataclass(frozen=True)
+class Row:
+    """The measured figures of one target and precision."""
+
+    board: cycle_estimate.Board
+    precision: str
+    instructions_mean: float
+    instructions_worst: int
+    cycles_mean: float
+    cycles_worst: int
+    libm_cycles_mean: float
+    paths: int
+    flash_bytes: int
+    stack_bytes: int
+    heap_bytes: int
+    replay_error: float
+    no_double: str       # "OK", "FAIL" or "n/a" (double build, or a double-precision FPU)
+
+    @property
+    def microseconds_worst(self) -> float:
+        return self.cycles_worst / self.board.report_hz * 1e6
+
+    @property
+    def load_percent(self) -> float:
+        """Worst-case CPU load of the step at CONTROL_RATE_HZ [%]."""
+        return self.microseconds_worst * 1e-6 * CONTROL_RATE_HZ * 100.0
+
+
+def _run(*command, cwd=MCU, env_extra=None):
+    import os
+    env = dict(os.environ, **(env_extra or {}))
+    done = subprocess.run([str(c) for c in command], cwd=cwd, capture_output=True, text=True,
+                          env=env)
+    if done.returncode != 0:
+        raise RuntimeError(f"{' '.join(map(str, command))} failed ({done.returncode}):\n"
+                           f"{done.stdout[-2000:]}{done.stderr[-2000:]}")
+    return done.stdout
+
+
+def rows_to_measure(targets=None):
+    """(board, precision) of every row, in table order."""
+    chosen = [b for b in cycle_estimate.boards() if not targets or b.target in targets]
+    return [(b, p) for b in chosen for p in b.precisions]
+
+
+def build(target: cycle_estimate.Board, precision: str, *names: str) -> Path:
+    """Build the named firmware of a row; returns its build folder."""
+    folder = target.build_folder(precision)
+    _run("make", "-s", f"TARGET={target.target}", f"PRECISION={precision}",
+         *[f"{folder}/{name}.elf" for name in names])
+    return MCU / folder
+
+
+def recordings(folder: Path, stride: int):
+    """Per preset: (inputs, parameters, full replay file, strided replay file)."""
+    from wmr_asmc.model.config import scenario
+
+    recorded = {}
+    for preset in PRESETS:
+        config = scenario("eight", controller="asmc", preset=preset).with_values(
+            sim={"control_rate": CONTROL_RATE_HZ})
+        inputs = replay_io.record_inputs(config)
+        parameters = config.controller_vector()
+        full, strided = folder / f"{preset}.bin", folder / f"{preset}_stride.bin"
+        replay_io.write_inputs(full, parameters, inputs)
+        replay_io.write_inputs(strided, parameters, inputs[::stride])
+        recorded[preset] = (inputs, parameters, full, strided)
+    return recorded
+
+
+def replay_error(elf: Path, recorded, folder: Path) -> float:
+    """Worst over the presets of max |tau - tau_double| / max |tau_double|."""
+    worst = 0.0
+    for preset, (inputs, parameters, full, _) in recorded.items():
+        out = folder / f"{elf.parent.name}_{preset}.out"
+        _run("./run.sh", elf, full, out, env_extra={"QEMU_TIMEOUT": "120"})
+        got = replay_io.read_outputs(out)
+        if len(got) != len(inputs) or np.any(got["status"] != 0):
+            raise RuntimeError(f"{elf}: {preset} replay faulted or is short")
+        rounded = inputs.astype(np.float32).astype(float)  # what the firmware read
+        want = replay_io.host_step_outputs("asmc", rounded, np.float32(parameters).astype(float))
+        scale = np.abs(want["torque"]).max()
+        worst = max(worst, float(np.abs(got["torque"] - want["torque"]).max() / scale))
+    return worst
+
+
+def traced_paths(program: cycle_estimate.Program, elf: Path, function: str, replay_files,
+                 folder: Path, *arguments: str):
+    """Paths of every call of ``function`` over the given replays."""
+    paths = []
+    for replay in replay_files:
+        log = folder / "trace.log"
+        _run("./run.sh", elf, replay, folder / "trace.out", *arguments,
+             env_extra={"QEMU_EXTRA": f"-d in_asm,exec,nochain -D {log}",
+                        "QEMU_TIMEOUT": "300"})
+        paths += cycle_estimate.trace_calls(program, function, log)
+        log.unlink()
+    return paths
+
+
+def _library_frames(program: cycle_estimate.Program, functions):
+    """Stack bytes of each library function, from its prologue's pushes and SP adjust."""
+    frames = {}
+    for function in functions:
+        body = sorted((i for i in program.instructions.values() if i.function == function),
+                      key=lambda i: i.address)[:12]
+        size = 0
+        for instruction in body:
+            if re.match(r"^v?push(\.w)?$", instruction.mnemonic):
+                size += 4 * cycle_estimate.register_words(instruction.text)
+            found = re.match(r"^sub(\.w)?\s+sp,\s*(?:sp,\s*)?#(\d+)", instruction.text)
+            if found:
+                size += int(found.group(2))
+        frames[function] = size
+    return frames
+
+
+def static_stack(program: cycle_estimate.Program, folder: Path, elf: Path) -> int:
+    """Static stack bound below STEP: GCC's frames of the project's code, the
+    library frames from their prologues, the deepest direct-call chain."""
+    objects = re.findall(r"^LOAD (\S+\.o)$", elf.with_suffix(".map").read_text(), re.M)
+    frames, _, edges = stack_graph.load([str(MCU / Path(o).with_suffix(".ci")) for o in objects])
+    reachable = program.reachable_functions(STEP)
+    library = {f for f in reachable if f not in frames}
+    frames.update(_library_frames(program, library))
+    for function in library:
+        edges[function] = program.reachable_functions(function, depth=1) - {function}
+    bound = stack_graph.worst(STEP, frames, edges, frozenset(), set(), set())
+    if bound is None:
+        raise RuntimeError(f"recursion below {STEP}")
+    return bound[0]
+
+
+def no_double(elf: Path) -> str:
+    """check_no_double.sh's verdict on a float firmware: "OK" or "FAIL"."""
+    checked = subprocess.run(["./check_no_double.sh", str(elf)], cwd=MCU,
+                             capture_output=True, text=True)
+    return "OK" if checked.returncode == 0 else "FAIL"
+
+
+def measure(target: cycle_estimate.Board, precision: str, recorded, folder: Path) -> Row:
+    """Every figure of one row (see the module docstring)."""
+    build_folder = build(target, precision, "pil_replay")
+    elf = build_folder / "pil_replay.elf"
+    program = cycle_estimate.Program(elf, target)
+    paths = traced_paths(program, elf, STEP, [r[3] for r in recorded.values()], folder)
+    costs = cycle_estimate.estimate_calls(program, paths)
+    sizes = {}
+    for line in _run("arm-none-eabi-nm", "-S", elf).splitlines():
+        parts = line.split()
+        if len(parts) == 4 and parts[2] in "tT":
+            sizes[parts[3]] = int(parts[1], 16)
+    symbols = set(_run("arm-none-eabi-nm", elf).split())
+    no_double_verdict = no_double(elf) if precision == "float" and not target.fpu_double \
+        else "n/a"
+    return Row(board=target, precision=precision,
+               instructions_mean=statistics.mean(c.instructions for c in costs),
+               instructions_worst=max(c.instructions for c in costs),
+               cycles_mean=statistics.mean(c.cycles for c in costs),
+               cycles_worst=max(c.cycles for c in costs),
+               libm_cycles_mean=statistics.mean(c.library_cycles for c in costs),
+               paths=len(set(paths)),
+               flash_bytes=sum(sizes.get(f, 0) for f in program.reachable_functions(STEP)),
+               stack_bytes=static_stack(program, build_folder, elf),
+               heap_bytes=0 if not (_HEAP & symbols) else -1,
+               replay_error=replay_error(elf, recorded, folder), no_double=no_double_verdict)
+
+
+def cross_check(folder: Path):
+    """(loop, TRM cycles, estimated cycles) of each cycle_loops loop on the M4F."""
+    target = cycle_estimate.board("m4f")
+    elf = build(target, "float", "cycle_loops") / "cycle_loops.elf"
+    log = folder / "loops.log"
+    _run("./run.sh", elf, env_extra={"QEMU_EXTRA": f"-d in_asm,exec,nochain -D {log}"})
+    program = cycle_estimate.Program(elf, target)
+    checks = []
+    for loop, expected in trm_cycles.EXPECTED_CYCLES.items():
+        (cost,) = cycle_estimate.estimate_calls(program, cycle_estimate.trace_calls(program, loop, log))
+        checks.append((loop, expected, cost.cycles))
+    return checks
+
+
+def render(rows, checks, stride: int) -> str:
+    """The table and the cross-check as Markdown."""
+    lines = [
+        f"Typed ASMC step `{STEP}` alone (entry to return), on the paper and realistic"
+        f" \"eight\" runs at 1 kHz: instructions and estimated cycles over every {stride}th"
+        f" sample, replay error over every sample.",
+        "",
+        "| target | precision | instructions / step (mean / worst) | est. cycles (mean / worst)"
+        " | libm share of cycles (mean) | µs worst at clock | CPU load at 1 kHz (worst)"
+        " | controller flash incl. libm | static stack | heap | replay error (tolerance)"
+        " | no double |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r.board.title} | {r.precision}"
+            f"{' (soft float)' if r.board.llvm_triple.endswith('eabi') else ''}"
+            f" | {r.instructions_mean:.0f} / {r.instructions_worst}"
+            f" | {r.cycles_mean:.0f} / {r.cycles_worst}"
+            f" | {r.libm_cycles_mean:.0f}"
+            f" | {r.microseconds_worst:.2f} at {r.board.report_hz / 1e6:.0f} MHz"
+            f" | {r.load_percent:.2f} %"
+            f" | {r.flash_bytes} B | {r.stack_bytes} B | {r.heap_bytes} B"
+            f" | {r.replay_error:.1e} ({TOLERANCE[r.precision]:.0e})"
+            f" | {r.no_double} |")
+    lines += ["", "Cross-check on the Cortex-M4 (cycle_loops firmware, 100 iterations each;"
+              " TRM counts with P = 2):", "",
+              "| loop | TRM cycles | estimated | error |", "|---|---|---|---|"]
+    for loop, expected, estimated in checks:
+        lines.append(f"| {loop} | {expected} | {estimated} |"
+                     f" {100.0 * (estimated - expected) / expected:+.1f} % |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m wmr_asmc.mcu.target_table",
+                                     description=__doc__.split("\n\n")[0])
+    parser.add_argument("--target", action="append", default=[],
+                        help="a board of mcu/board/ (default: every board)")
+    parser.add_argument("--stride", type=int, default=60,
+                        help="estimate cycles on every STRIDE-th sample (default 60)")
+    parser.add_argument("--readme", action="store_true", help="write the README block")
+    args = parser.parse_args(argv)
+    if args.stride < 1:
+        parser.error("--stride: must be an integer >= 1")
+    with tempfile.TemporaryDirectory() as name:
+        folder = Path(name)
+        recorded = recordings(folder, args.stride)
+        rows = []
+        for target, precision in rows_to_measure(args.target):
+            started = time.monotonic()
+            rows.append(measure(target, precision, recorded, folder))
+            print(f"measured {target.target} {precision} in {time.monotonic() - started:.0f} s",
+                  file=sys.stderr)
+        checks = cross_check(folder)
+    text = render(rows, checks, args.stride)
+    print(text, end="")
+    if args.readme:
+        from wmr_asmc.util.readme_blocks import write_block
+        write_block(BLOCK, text)
+    failed = [r for r in rows if r.replay_error > TOLERANCE[r.precision] or r.no_double == "FAIL"
+              or r.heap_bytes != 0]
+    failed_checks = [c for c in checks if abs(c[2] - c[1]) > 0.1 * c[1]]
+    return 1 if failed or failed_checks else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
