@@ -1,7 +1,9 @@
 """Cortex-M4F cost of the typed float ASMC step, for ``make bench``: runs mcu/bench/mcu_report.py.
 
-It prints the instructions per step, flash, RAM, stack and one verdict per target
-of issue 5 (<= 1200 instructions per step, <= 1.1x the hand-written float step).
+It prints each step's instructions and estimated cycles (the function alone), flash,
+RAM, stack, the table of every Cortex-M target and one verdict per budget (<= 1200
+instructions and <= 1500 estimated cycles per typed step, <= 1.1x the hand-written
+guarded float step).
 This wrapper exits 0 on a missed budget, like the other bench scripts, so
 ``make bench`` still runs the rest; mcu/bench/mcu_report.py itself exits 1 then,
 for a CI gate.

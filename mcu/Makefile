@@ -133,6 +133,7 @@ $(BUILD)/step_bench.elf: $(BENCH_OBJ) $(CORE_OBJ) mcu.ld board/$(TARGET)/memory.
 
 PIL_OBJ := $(BUILD)/pil/replay_main.o $(BUILD)/pil/replay_reader.o \
            $(BUILD)/bench/step_handwritten.o $(BUILD)/bench/handwritten/asmc_step.o \
+           $(BUILD)/bench/step_handwritten_guarded.o $(BUILD)/bench/handwritten/asmc_guarded.o \
            $(GEN_ASMC_OBJ)
 $(BUILD)/pil_replay.elf: $(PIL_OBJ) $(CORE_OBJ) mcu.ld board/$(TARGET)/memory.ld $(BUILD)/board.env
 	$(CC) $(LDFLAGS) -Wl,-Map=$(BUILD)/pil_replay.map -o $@ $(filter %.o,$^) $(LDLIBS)

@@ -117,7 +117,6 @@ class Instruction:
     transfers_control: bool    # a branch, call or return (a write of the PC)
 
 
-
 def _transfers_control(mnemonic: str, operands: str) -> bool:
     """A branch, call or return (a write of the PC)."""
     if _BRANCH.match(mnemonic):

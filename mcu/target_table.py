@@ -65,6 +65,7 @@ class Row:
     heap_bytes: int
     replay_error: float
     no_double: str       # "OK", "FAIL" or "n/a" (double build, or a double-precision FPU)
+    stand_ins: tuple[str, ...]  # mnemonics the board's LLVM model could not time
 
     @property
     def microseconds_worst(self) -> float:
@@ -213,7 +214,8 @@ def measure(target: cycle_estimate.Board, precision: str, recorded, folder: Path
                flash_bytes=sum(sizes.get(f, 0) for f in program.reachable_functions(STEP)),
                stack_bytes=static_stack(program, build_folder, elf),
                heap_bytes=0 if not (_HEAP & symbols) else -1,
-               replay_error=replay_error(elf, recorded, folder), no_double=no_double_verdict)
+               replay_error=replay_error(elf, recorded, folder), no_double=no_double_verdict,
+               stand_ins=tuple(sorted(program.stand_ins)))
 
 
 def cross_check(folder: Path):
@@ -255,6 +257,12 @@ def render(rows, checks, stride: int) -> str:
             f" | {r.flash_bytes} B | {r.stack_bytes} B | {r.heap_bytes} B"
             f" | {r.replay_error:.1e} ({TOLERANCE[r.precision]:.0e})"
             f" | {r.no_double} |")
+    stand_ins = {f"{r.board.title} {r.precision}": r.stand_ins for r in rows if r.stand_ins}
+    if stand_ins:
+        lines += ["", "Instructions the board's LLVM 14 scheduling model cannot time, timed by a"
+                  " stand-in (see mcu/cycle_estimate.py): " + "; ".join(
+                      f"{row}: {', '.join(f'`{m}`' for m in names)}"
+                      for row, names in stand_ins.items()) + "."]
     lines += ["", "Cross-check on the Cortex-M4 (cycle_loops firmware, 100 iterations each;"
               " TRM counts with P = 2):", "",
               "| loop | TRM cycles | estimated | error |", "|---|---|---|---|"]

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Install what wmr-asmc needs on a fresh Debian machine, only what is missing:
 # from Debian, the C compiler, the ARM toolchain, QEMU, clang with its
-# sanitizer and libFuzzer runtimes, valgrind, and Python with venv; then a
+# sanitizer and libFuzzer runtimes, valgrind, LLVM (llvm-mca and llvm-objdump
+# for the MCU cycle estimate), and Python with venv; then a
 # Python venv .venv with the project and its test/plot/cluster extras.
 # Safe to run repeatedly.
 set -euo pipefail
@@ -18,7 +19,7 @@ install() {
 }
 
 missing=()
-for package in gcc make gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang valgrind; do
+for package in gcc make gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang valgrind llvm; do
   dpkg -s "$package" >/dev/null 2>&1 || missing+=("$package")
 done
 python=${PYTHON:-python3}

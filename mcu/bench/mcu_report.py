@@ -1,34 +1,41 @@
 #!/usr/bin/env python3
 """MCU figures of the generated float ASMC controller on the Cortex-M4F
-(QEMU mps2-an386, -icount shift=0: retired instructions, not cycles).
+(QEMU mps2-an386), each step counted alone, entry to return.
 
-Prints instructions per ASMC step (typed API, raw CasADi step, hand-written
-float step, the hand-written step behind a hand-written guard with the typed
-API's semantics, and the guards alone) on the
-inputs of recorded closed-loop "eight" runs, then flash, RAM and stack of the
-closed-loop firmware, and the controller's own code size, then one verdict
-per target of issue 5. Run from the repository root:
+Prints, on the inputs of recorded closed-loop "eight" runs, the instructions
+(QEMU's executed-block trace) and estimated cycles (cycle_estimate.py) of the
+typed API step, the raw CasADi step, the hand-written float step and the
+hand-written step behind a hand-written guard with the typed API's semantics;
+then flash, RAM and stack of the closed-loop firmware and the controller's
+own code size; then the target table of every board (target_table.py) and
+one verdict per budget. Run from the repository root:
 .venv/bin/python mcu/bench/mcu_report.py (bench/mcu_report.py runs it for
-`make bench`). Exit status 1 if the instruction budget (<= 1200 per typed
-step, <= 1.1x the hand-written guarded step: both check all 40 inputs and the
-outputs every sample) or the no-double check is missed, so it can gate CI."""
+`make bench`). Exit status 1 if a budget in the exit status (<= 1200
+instructions per typed step, <= 1.1x the hand-written guarded step, <= 1500
+estimated cycles worst case, no double) is missed, so it can gate CI."""
 from __future__ import annotations
 
 import re
+import statistics
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
+import numpy as np
+
 ROOT = Path(__file__).resolve().parents[2]
 MCU = ROOT / "mcu"
 
+from wmr_asmc.mcu import cycle_estimate, target_table
 from wmr_asmc.mcu.pil import closed_loop_io
 from wmr_asmc.mcu.pil import replay_io
+from wmr_asmc.mcu.target_table import STEP
 from wmr_asmc.model.config import scenario  # noqa: E402
 
 BUDGET_INSN = 1200
 BUDGET_RATIO = 1.1
+BUDGET_CYCLES = 1500  # estimated worst case per typed step: < 1 % CPU at 1 kHz, 168 MHz
 BUDGET_STACK = 512
 BUDGET_FLASH = 8 * 1024  # controller code including the float libm it pulls in [B]
 
@@ -53,50 +60,70 @@ def symbol_bytes(elf, pattern):
     return total
 
 
+def traced_means(elf, replay, folder):
+    """Mean and worst instructions of each step alone (entry to return) over
+    the replay, and the statuses of the typed and guarded hand-written steps."""
+    target = cycle_estimate.board("m4f")
+    program = cycle_estimate.Program(elf, target)
+    figures, statuses = {}, {}
+    for name, mode, function in (("typed", "", STEP), ("raw", "", "wmr_asmc_step"),
+                                 ("handwritten", "handwritten", "hw_asmc_step"),
+                                 ("handwritten_guarded", "handwritten_guarded",
+                                  "hw_asmc_guarded_step")):
+        paths = target_table.traced_paths(program, elf, function, [replay], folder,
+                                          *([mode] if mode else []))
+        costs = cycle_estimate.estimate_calls(program, paths)
+        figures[name] = (statistics.mean(c.instructions for c in costs),
+                         max(c.instructions for c in costs),
+                         statistics.mean(c.cycles for c in costs), max(c.cycles for c in costs))
+        if name in ("typed", "handwritten_guarded"):
+            statuses[name] = replay_io.read_outputs(folder / "trace.out")["status"]
+    return figures, int(np.sum(statuses["typed"] != statuses["handwritten_guarded"]))
+
+
 def main():
     sh("make", "-s", "pil")
     build = MCU / "build"
     ok = True
-    typed, ratios, raw_ratios, unguarded_ratios = {}, {}, {}, {}
+    typed, ratios, raw_ratios, unguarded_ratios, typed_cycles = {}, {}, {}, {}, {}
     mismatches = 0
     with tempfile.TemporaryDirectory() as folder:
-        print("== instructions per ASMC step (mean, max over every 60th sample of a 60 s eight)")
+        folder = Path(folder)
+        print("== each step alone, entry to return (QEMU block trace; cycles: llvm-mca"
+              " estimate), every 60th sample of a 60 s eight")
         for preset in ("paper", "realistic"):
             config = scenario("eight", controller="asmc", preset=preset).with_values(
                 sim={"control_rate": 1000.0})
-            path = Path(folder) / f"{preset}.bin"
-            replay_io.write_inputs(path, config.controller_vector(), replay_io.record_inputs(config))
-            text = sh("./run.sh", str(build / "step_bench.elf"), str(path), "60")
-            means = {}
+            path = folder / f"{preset}.bin"
+            replay_io.write_inputs(path, config.controller_vector(),
+                                   replay_io.record_inputs(config)[::60])
+            figures, differ = traced_means(build / "pil_replay.elf", path, folder)
             labels = {"typed": "typed API (guarded)",
                       "handwritten_guarded": "hand-written guarded",
                       "raw": "raw generated",
-                      "handwritten": "hand-written",
-                      "typed_fast_guard": "typed guard alone",
-                      "handwritten_guard": "hand-written guard alone",
-                      "guard": "check_inputs alone"}
+                      "handwritten": "hand-written"}
             for name, label in labels.items():
-                line = re.search(rf"^{name}_insn_mean=(\d+) max=(\d+) min=(\d+)", text, re.M)
-                means[name] = int(line.group(1))
-                print(f"  {preset:9s} {label:24s} mean {line.group(1):>5s}  max {line.group(2):>5s}"
-                      f"  min {line.group(3):>5s}")
-            mismatches += int(value(text, "status_mismatches"))
-            typed[preset] = means["typed"]
+                mean, worst, cycles, cycles_worst = figures[name]
+                print(f"  {preset:9s} {label:22s} instructions mean {mean:6.0f}  max {worst:5d}"
+                      f"   est. cycles mean {cycles:6.0f}  max {cycles_worst:5d}")
+            mismatches += differ
+            means = {name: figures[name][0] for name in labels}
+            typed[preset] = round(means["typed"])
+            typed_cycles[preset] = figures["typed"][3]
             ratios[preset] = means["typed"] / means["handwritten_guarded"]
             unguarded_ratios[preset] = means["typed"] / means["handwritten"]
             raw_ratios[preset] = means["raw"] / means["handwritten"]
             print(f"  {preset:9s} typed / hand-written guarded = {ratios[preset]:.2f}"
-                  f" (like for like; statuses differ on {value(text, 'status_mismatches')} of"
-                  f" {value(text, 'records_measured')} samples)")
+                  f" (like for like; statuses differ on {differ} samples)")
             print(f"  {preset:9s} unguarded: raw / hand-written = {raw_ratios[preset]:.2f}"
                   f"   (typed / hand-written unguarded = {unguarded_ratios[preset]:.2f}, unlike work)")
 
-        print("== closed-loop firmware (control task + typed ASMC + generated float plant), eight")
+    print("== closed-loop firmware (control task + typed ASMC + generated float plant), eight")
         config = scenario("eight", controller="asmc", preset="realistic").with_values(
             sim={"control_rate": 1000.0})
-        closed_loop_io.write_config(Path(folder) / "cfg.bin", config)
-        run = sh("./run.sh", str(build / "pil_closed_loop.elf"), str(Path(folder) / "cfg.bin"),
-                 str(Path(folder) / "log.bin"))
+        closed_loop_io.write_config(folder / "cfg.bin", config)
+        run = sh("./run.sh", str(build / "pil_closed_loop.elf"), str(folder / "cfg.bin"),
+                 str(folder / "log.bin"))
     elf = build / "pil_closed_loop.elf"
     size = {l.split()[0]: int(l.split()[1]) for l in sh("arm-none-eabi-size", "-A", str(elf)).splitlines()
             if l.startswith(".")}
@@ -132,11 +159,14 @@ def main():
     def per_preset(values, form):
         return ", ".join(f"{preset} {form.format(value)}" for preset, value in values.items())
 
-    print("== budget (issue 5), typed float ASMC step on the Cortex-M4F")
+    print("== every target (python -m wmr_asmc.mcu.target_table)")
+    print(sh(sys.executable, "-m", "wmr_asmc.mcu.target_table"), end="")
+    print("== budgets, typed float ASMC step on the Cortex-M4F")
     met = {"insn": max(typed.values()) <= BUDGET_INSN,
            "ratio": max(ratios.values()) <= BUDGET_RATIO and mismatches == 0,
            "flash": controller + libm <= BUDGET_FLASH,
-           "double": nodouble.returncode == 0}
+           "double": nodouble.returncode == 0,
+           "cycles": max(typed_cycles.values()) <= BUDGET_CYCLES}
     print(f"  mean instructions per typed step <= {BUDGET_INSN}: "
           f"{per_preset(typed, '{}')}: {verdict(met['insn'])}")
     print(f"  typed step <= {BUDGET_RATIO}x the hand-written guarded float step (same guard"
@@ -150,9 +180,12 @@ def main():
           f" {verdict(controller_stack <= BUDGET_STACK)} (whole firmware, painted: see above;"
           f" not part of the exit status)")
     print(f"  no double arithmetic linked: {verdict(met['double'])}")
-    ok = met["insn"] and met["ratio"] and met["double"]
-    print(f"== budget (<= {BUDGET_INSN} instructions and <= {BUDGET_RATIO}x hand-written guarded,"
-          f" no double): {verdict(ok)}")
+    print(f"  estimated worst-case cycles per typed step <= {BUDGET_CYCLES}"
+          f" (< 1 % CPU at 1 kHz at 168 MHz): {per_preset(typed_cycles, '{}')}:"
+          f" {verdict(met['cycles'])}")
+    ok = met["insn"] and met["ratio"] and met["double"] and met["cycles"]
+    print(f"== budget (<= {BUDGET_INSN} instructions, <= {BUDGET_RATIO}x hand-written guarded,"
+          f" <= {BUDGET_CYCLES} cycles, no double): {verdict(ok)}")
     return 0 if ok else 1
 
 

@@ -32,3 +32,26 @@ int step_handwritten_guarded_status(void)
 {
     return s_status;
 }
+
+/* The guarded hand-written step with its outputs in the replay layout, for
+ * pil_replay's "handwritten_guarded" mode (traced for its cost alone). */
+void step_handwritten_guarded(void *arg)
+{
+    const step_call_t *c = arg;
+    step_handwritten_guarded_core(arg);
+    replay_output_t *out = c->output;
+    out->status = s_status;
+    for (int i = 0; i < WMR_NWHEELS; ++i) {
+        out->torque[i] = s_out.torque_nm[i];
+        out->voltage[i] = s_out.voltage_v[i];
+        out->surface[i] = s_out.surface[i];
+        out->velocity_error[i] = s_out.velocity_error[i];
+    }
+    for (int i = 0; i < WMR_NZ; ++i) {
+        out->state_next[i] = s_state[i];
+    }
+    for (int i = 0; i < WMR_NQE; ++i) {
+        out->tracking_error[i] = s_out.tracking_error[i];
+    }
+    out->saturated = (float)s_out.saturated;
+}

@@ -27,6 +27,7 @@ void step_typed_fast_guard_only(void *call); /* the typed step's inlined input t
  * step_typed_core. */
 void step_handwritten_guarded_core(void *call);
 void step_handwritten_guard_only(void *call); /* its input test alone */
+void step_handwritten_guarded(void *call);    /* the guarded step, outputs copied out */
 int step_handwritten_guarded_status(void);    /* status of the last guarded call */
 
 #endif

@@ -11,9 +11,11 @@
 
 #include <stdint.h>
 
+#include "wmr_dimensions.h"
+
 #define REPLAY_MAGIC 0x52524D57u /* "WMRR" */
 #define REPLAY_VERSION 1u
-#define REPLAY_PARAMETERS 24u    /* model/names.py CONTROLLER_PARAMETERS */
+#define REPLAY_PARAMETERS WMR_NP_CONTROLLER /* model/names.py CONTROLLER_PARAMETERS */
 
 typedef struct {
     uint32_t magic;
@@ -26,22 +28,22 @@ typedef struct {
 
 /* One controller sample's inputs, orders of model/names.py. */
 typedef struct {
-    float pose[3];       /* x [m], y [m], theta [rad] */
-    float velocity[2];   /* v [m/s], w [rad/s] */
-    float reference[7];  /* x_r, y_r, theta_r, v_r, w_r, v_r_dot, w_r_dot */
-    float state[4];      /* integral_v [m], integral_w [rad], gamma_1, gamma_2 */
+    float pose[WMR_NPOSE];       /* x [m], y [m], theta [rad] */
+    float velocity[WMR_NVELOCITY];   /* v [m/s], w [rad/s] */
+    float reference[WMR_NREF];  /* x_r, y_r, theta_r, v_r, w_r, v_r_dot, w_r_dot */
+    float state[WMR_NZ];      /* integral_v [m], integral_w [rad], gamma_1, gamma_2 */
 } replay_input_t;
 
 /* What the firmware computed for that sample. */
 typedef struct {
     int32_t status;            /* controller status, 0 = ok */
     uint32_t instructions;     /* retired instructions of the step (icount) */
-    float torque[2];           /* [N m] right, left */
-    float voltage[2];          /* [V] */
-    float state_next[4];       /* z_{k+1} */
-    float surface[2];
-    float velocity_error[2];
-    float tracking_error[3];   /* x_e, y_e, theta_e (wrapped) */
+    float torque[WMR_NWHEELS];           /* [N m] right, left */
+    float voltage[WMR_NWHEELS];          /* [V] */
+    float state_next[WMR_NZ];       /* z_{k+1} */
+    float surface[WMR_NWHEELS];
+    float velocity_error[WMR_NWHEELS];
+    float tracking_error[WMR_NQE];   /* x_e, y_e, theta_e (wrapped) */
     float saturated;           /* 0 or 1 */
 } replay_output_t;
 

@@ -1,8 +1,8 @@
 /* PIL replay: runs the float controller on every recorded input sample and
  * writes what it computed, so the host can compare it step by step with
  * the double model.
- *   pil_replay INPUT.bin OUTPUT.bin [handwritten]
- * Default is the generated step. Each output carries the step's retired
+ *   pil_replay INPUT.bin OUTPUT.bin [handwritten|handwritten_guarded]
+ * Default is the generated step (typed API). Each output carries the step's retired
  * instructions, read single-shot from a free-running SysTick (quantised to
  * 40 at icount shift 0, unbiased on average; step_bench gives exact ones). */
 #include <stdint.h>
@@ -21,7 +21,7 @@ int app_main(int argc, char *argv[])
     static replay_reader_t reader;
     static replay_output_t outputs[OUT_CHUNK];
     if (argc < 3 || replay_open(&reader, argv[1]) != 0) {
-        print_str("usage: pil_replay INPUT.bin OUTPUT.bin [handwritten]\n");
+        print_str("usage: pil_replay INPUT.bin OUTPUT.bin [handwritten|handwritten_guarded]\n");
         return 64;
     }
     const int out_fd = hostio_open_write(argv[2]);
@@ -29,8 +29,12 @@ int app_main(int argc, char *argv[])
         print_str("pil_replay: cannot open output\n");
         return 65;
     }
-    const cycles_fn_t step =
-        (argc > 3 && strcmp(argv[3], "handwritten") == 0) ? step_handwritten : step_generated;
+    cycles_fn_t step = step_generated;
+    if (argc > 3 && strcmp(argv[3], "handwritten") == 0) {
+        step = step_handwritten;
+    } else if (argc > 3 && strcmp(argv[3], "handwritten_guarded") == 0) {
+        step = step_handwritten_guarded;
+    }
 
     uint32_t n = 0u, faults = 0u, pending = 0u, worst = 0u;
     uint64_t total = 0u;
