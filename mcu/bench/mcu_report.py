@@ -118,7 +118,7 @@ def main():
             print(f"  {preset:9s} unguarded: raw / hand-written = {raw_ratios[preset]:.2f}"
                   f"   (typed / hand-written unguarded = {unguarded_ratios[preset]:.2f}, unlike work)")
 
-    print("== closed-loop firmware (control task + typed ASMC + generated float plant), eight")
+        print("== closed-loop firmware (control task + typed ASMC + generated float plant), eight")
         config = scenario("eight", controller="asmc", preset="realistic").with_values(
             sim={"control_rate": 1000.0})
         closed_loop_io.write_config(folder / "cfg.bin", config)
