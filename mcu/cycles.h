@@ -6,7 +6,10 @@
  * count). One count is thus 40 / 2^S instructions: a single reading at
  * S = 0 is quantised to 40 instructions, and averaging over `reps` calls
  * brings that below one instruction. These are retired instructions, not
- * Cortex-M4 cycles (no wait states, no pipeline refills, no FPU latency). */
+ * Cortex-M4 cycles (no wait states, no pipeline refills, no FPU latency):
+ * cycle_estimate.py estimates those. Exact where 10^9 / MCU_CPU_HZ is an
+ * integer (the 20 and 25 MHz boards); the mps3-an547's 32 MHz gives 31 ns
+ * per count for 31.25, so its quantised readings are 0.8 % low. */
 #ifndef MCU_CYCLES_H
 #define MCU_CYCLES_H
 

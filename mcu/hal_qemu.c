@@ -1,4 +1,4 @@
-/* hal.h on QEMU mps2-an386: SysTick on the 25 MHz core clock paces the loop. */
+/* hal.h on the QEMU boards: SysTick on the board's core clock (MCU_CPU_HZ) paces the loop. */
 #include "hal.h"
 
 #include <stddef.h>

@@ -17,6 +17,7 @@ counts of the cycle_loops firmware.
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import statistics
 import subprocess
@@ -32,7 +33,7 @@ from . import cycle_estimate, stack_graph, trm_cycles
 from .pil import replay_io
 
 __all__ = ["BLOCK", "CONTROL_RATE_HZ", "STEP", "Row", "cross_check", "main", "measure",
-           "no_double", "render", "rows_to_measure"]
+           "no_double", "render", "rows_to_measure", "run"]
 
 MCU = Path(__file__).resolve().parent
 #: README block the table is written to.
@@ -77,8 +78,8 @@ class Row:
         return self.microseconds_worst * 1e-6 * CONTROL_RATE_HZ * 100.0
 
 
-def _run(*command, cwd=MCU, env_extra=None):
-    import os
+def run(*command, cwd=MCU, env_extra=None):
+    """Run a command in mcu/ (environment plus env_extra); its stdout, or RuntimeError."""
     env = dict(os.environ, **(env_extra or {}))
     done = subprocess.run([str(c) for c in command], cwd=cwd, capture_output=True, text=True,
                           env=env)
@@ -97,7 +98,7 @@ def rows_to_measure(targets=None):
 def build(target: cycle_estimate.Board, precision: str, *names: str) -> Path:
     """Build the named firmware of a row; returns its build folder."""
     folder = target.build_folder(precision)
-    _run("make", "-s", f"TARGET={target.target}", f"PRECISION={precision}",
+    run("make", "-s", f"TARGET={target.target}", f"PRECISION={precision}",
          *[f"{folder}/{name}.elf" for name in names])
     return MCU / folder
 
@@ -124,7 +125,7 @@ def replay_error(elf: Path, recorded, folder: Path) -> float:
     worst = 0.0
     for preset, (inputs, parameters, full, _) in recorded.items():
         out = folder / f"{elf.parent.name}_{preset}.out"
-        _run("./run.sh", elf, full, out, env_extra={"QEMU_TIMEOUT": "120"})
+        run("./run.sh", elf, full, out, env_extra={"QEMU_TIMEOUT": "120"})
         got = replay_io.read_outputs(out)
         if len(got) != len(inputs) or np.any(got["status"] != 0):
             raise RuntimeError(f"{elf}: {preset} replay faulted or is short")
@@ -141,7 +142,7 @@ def traced_paths(program: cycle_estimate.Program, elf: Path, function: str, repl
     paths = []
     for replay in replay_files:
         log = folder / "trace.log"
-        _run("./run.sh", elf, replay, folder / "trace.out", *arguments,
+        run("./run.sh", elf, replay, folder / "trace.out", *arguments,
              env_extra={"QEMU_EXTRA": f"-d in_asm,exec,nochain -D {log}",
                         "QEMU_TIMEOUT": "300"})
         paths += cycle_estimate.trace_calls(program, function, log)
@@ -197,11 +198,11 @@ def measure(target: cycle_estimate.Board, precision: str, recorded, folder: Path
     paths = traced_paths(program, elf, STEP, [r[3] for r in recorded.values()], folder)
     costs = cycle_estimate.estimate_calls(program, paths)
     sizes = {}
-    for line in _run("arm-none-eabi-nm", "-S", elf).splitlines():
+    for line in run("arm-none-eabi-nm", "-S", elf).splitlines():
         parts = line.split()
         if len(parts) == 4 and parts[2] in "tT":
             sizes[parts[3]] = int(parts[1], 16)
-    symbols = set(_run("arm-none-eabi-nm", elf).split())
+    symbols = set(run("arm-none-eabi-nm", elf).split())
     no_double_verdict = no_double(elf) if precision == "float" and not target.fpu_double \
         else "n/a"
     return Row(board=target, precision=precision,
@@ -223,7 +224,7 @@ def cross_check(folder: Path):
     target = cycle_estimate.board("m4f")
     elf = build(target, "float", "cycle_loops") / "cycle_loops.elf"
     log = folder / "loops.log"
-    _run("./run.sh", elf, env_extra={"QEMU_EXTRA": f"-d in_asm,exec,nochain -D {log}"})
+    run("./run.sh", elf, env_extra={"QEMU_EXTRA": f"-d in_asm,exec,nochain -D {log}"})
     program = cycle_estimate.Program(elf, target)
     checks = []
     for loop, expected in trm_cycles.EXPECTED_CYCLES.items():
