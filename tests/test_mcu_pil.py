@@ -104,6 +104,16 @@ def test_replay_handwritten_step_agrees_with_generated(recorded, tmp_path):
     assert np.abs(handwritten["torque"] - generated["torque"]).max() <= TORQUE_REL_TOL * scale
 
 
+def test_replay_handwritten_guarded_step_agrees_with_generated(recorded, tmp_path):
+    # The guarded yardstick the bench traces: same statuses and torques.
+    _, _, path = recorded
+    generated, _ = replay(path, tmp_path)
+    guarded, _ = replay(path, tmp_path, "handwritten_guarded")
+    assert np.array_equal(guarded["status"], generated["status"])
+    scale = np.abs(generated["torque"]).max()
+    assert np.abs(guarded["torque"] - generated["torque"]).max() <= TORQUE_REL_TOL * scale
+
+
 def bench(path, stride):
     # The budget verdict lives in mcu/bench/mcu_report.py (targets are bench
     # figures, not test asserts); here only what must hold: exact repeatability.
