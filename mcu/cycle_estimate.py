@@ -44,7 +44,6 @@ from __future__ import annotations
 import re
 import subprocess
 from dataclasses import dataclass
-from functools import cached_property
 from pathlib import Path
 
 __all__ = ["BOARDS", "Board", "Program", "StepCost", "board", "boards", "estimate_calls",

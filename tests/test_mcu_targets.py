@@ -4,7 +4,6 @@ estimate (mcu/cycle_estimate.py) agrees with the Cortex-M4 TRM on loops of
 known instructions. The README's target table is what the tool prints."""
 import re
 
-import numpy as np
 import pytest
 
 from helpers.mcu import MCU, kv, run_fw
