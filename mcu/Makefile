@@ -4,6 +4,9 @@
 # controller precision from PRECISION. `make help` lists the targets.
 
 TARGET       ?= m4f
+ifeq ($(wildcard board/$(TARGET)/board.mk),)
+$(error TARGET=$(TARGET) has no board/$(TARGET)/board.mk (one of: $(notdir $(wildcard board/*))))
+endif
 include board/$(TARGET)/board.mk
 PRECISION    ?= $(firstword $(PRECISIONS))
 ifeq ($(filter $(PRECISION),$(PRECISIONS)),)
