@@ -2,12 +2,12 @@
 
 Method, per call of the function (entry to return, nothing of the caller):
 
-1. QEMU runs the firmware once with ``-d in_asm,exec,nochain``: every
-   translated block is logged once with its guest instructions, every
-   execution of a block once, so the log rebuilds the exact sequence of
-   executed instruction addresses (the path). No ``-icount`` is needed (the
-   trace counts the instructions itself); a block QEMU rewinds part-way is
-   cut where it was rewound.
+1. QEMU runs the firmware once with ``-d in_asm,exec,nochain`` and without
+   ``-icount`` (whose instruction budget makes QEMU log blocks it then
+   leaves unexecuted): every translated block is logged once with its guest
+   instructions, every execution of a block once, so the log rebuilds the
+   exact sequence of executed instruction addresses (the path); a block QEMU
+   rewinds part-way is cut where it was rewound.
 2. Each call's path is split into the project's own code (the generated step,
    the typed API and its input guard) and the library calls it makes (newlib's
    libm, libgcc's soft-float helpers), by the archive each address was linked

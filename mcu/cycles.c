@@ -41,6 +41,6 @@ uint32_t cycles_measure_milli(cycles_fn_t fn, void *arg, uint32_t reps)
     if (base == UINT32_MAX || total == UINT32_MAX || total < base) {
         return UINT32_MAX;
     }
-    const uint64_t ns = (uint64_t)(total - base) * CYCLES_NS_PER_COUNT;
-    return (uint32_t)((ns * 1000u >> MCU_ICOUNT_SHIFT) / reps);
+    const uint64_t pico = cycles_counts_to_picoseconds(total - base);
+    return (uint32_t)((pico >> MCU_ICOUNT_SHIFT) / reps);
 }

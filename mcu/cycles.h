@@ -7,9 +7,8 @@
  * S = 0 is quantised to 40 instructions, and averaging over `reps` calls
  * brings that below one instruction. These are retired instructions, not
  * Cortex-M4 cycles (no wait states, no pipeline refills, no FPU latency):
- * cycle_estimate.py estimates those. Exact where 10^9 / MCU_CPU_HZ is an
- * integer (the 20 and 25 MHz boards); the mps3-an547's 32 MHz gives 31 ns
- * per count for 31.25, so its quantised readings are 0.8 % low. */
+ * cycle_estimate.py estimates those. On the mps3-an547 (32 MHz) one count
+ * is 31.25 instructions, which the picosecond arithmetic below keeps exact. */
 #ifndef MCU_CYCLES_H
 #define MCU_CYCLES_H
 
@@ -20,7 +19,14 @@
 #ifndef MCU_ICOUNT_SHIFT
 #define MCU_ICOUNT_SHIFT 0 /* must match -icount shift= in the Makefile */
 #endif
-#define CYCLES_NS_PER_COUNT (1000000000u / MCU_CPU_HZ)
+#define CYCLES_NS_PER_COUNT (1000000000u / MCU_CPU_HZ) /* rounded down */
+
+/* SysTick counts -> virtual nanoseconds x 1000, exact for any clock that
+ * divides 10^12 Hz (every board's does). */
+static inline uint64_t cycles_counts_to_picoseconds(uint32_t counts)
+{
+    return (uint64_t)counts * (1000000000000u / MCU_CPU_HZ);
+}
 
 typedef void (*cycles_fn_t)(void *arg);
 
@@ -61,7 +67,7 @@ static inline uint32_t cycles_counts_between(uint32_t first, uint32_t second)
 /* SysTick counts -> instructions (quantised, see above). */
 static inline uint32_t cycles_counts_to_insn(uint32_t counts)
 {
-    return (counts * CYCLES_NS_PER_COUNT) >> MCU_ICOUNT_SHIFT;
+    return (uint32_t)((cycles_counts_to_picoseconds(counts) / 1000u) >> MCU_ICOUNT_SHIFT);
 }
 
 #endif

@@ -5,7 +5,9 @@
 # Semihosting console goes to stdout (QEMU's default would be stderr).
 # -icount shift=S,sleep=off: each instruction advances virtual time by
 # 2^S ns and idle time is skipped, so runs and instruction counts are
-# repeatable bit for bit. ICOUNT_SHIFT must match the firmware's build.
+# repeatable bit for bit. ICOUNT_SHIFT must match the firmware's build;
+# ICOUNT_SHIFT=off runs without icount (for an execution trace, which icount's
+# instruction budget would cut into blocks that are logged but not run).
 # The QEMU machine and core come from the board.env that make writes beside
 # the ELF (board/<target>/board.mk); QEMU_EXTRA adds flags (e.g. a trace).
 set -eu
@@ -22,8 +24,10 @@ for a in "$@"; do
     case $a in *,* | *' '*) echo "run.sh: argument may not contain ',' or ' ': $a" >&2; exit 2 ;; esac
     semi="$semi,arg=$a"
 done
+icount="-icount shift=${ICOUNT_SHIFT:-0},sleep=off"
+[ "${ICOUNT_SHIFT:-0}" = off ] && icount=""
 exec timeout --kill-after=5 "${QEMU_TIMEOUT:-60}" qemu-system-arm -M "$QEMU_MACHINE" -cpu "$QEMU_CPU" \
     -nographic -monitor none -serial none \
-    -icount "shift=${ICOUNT_SHIFT:-0},sleep=off" \
+    $icount \
     -chardev stdio,id=shc,mux=off -semihosting-config "$semi" \
     ${QEMU_EXTRA:-} -kernel "$elf"

@@ -33,7 +33,8 @@ from . import cycle_estimate, stack_graph, trm_cycles
 from .pil import replay_io
 
 __all__ = ["BLOCK", "CONTROL_RATE_HZ", "STEP", "Row", "cross_check", "main", "measure",
-           "no_double", "render", "rows_to_measure", "run"]
+           "no_double", "render", "rows_to_measure", "run",
+           "trace_environment"]
 
 MCU = Path(__file__).resolve().parent
 #: README block the table is written to.
@@ -136,6 +137,13 @@ def replay_error(elf: Path, recorded, folder: Path) -> float:
     return worst
 
 
+def trace_environment(log: Path, **extra: str) -> dict[str, str]:
+    """run.sh's environment for an execution trace into ``log``: without
+    icount, whose instruction budget makes QEMU log blocks it then leaves
+    unexecuted (so the trace would count phantom instructions)."""
+    return {"QEMU_EXTRA": f"-d in_asm,exec,nochain -D {log}", "ICOUNT_SHIFT": "off", **extra}
+
+
 def traced_paths(program: cycle_estimate.Program, elf: Path, function: str, replay_files,
                  folder: Path, *arguments: str):
     """Paths of every call of ``function`` over the given replays."""
@@ -143,8 +151,7 @@ def traced_paths(program: cycle_estimate.Program, elf: Path, function: str, repl
     for replay in replay_files:
         log = folder / "trace.log"
         run("./run.sh", elf, replay, folder / "trace.out", *arguments,
-             env_extra={"QEMU_EXTRA": f"-d in_asm,exec,nochain -D {log}",
-                        "QEMU_TIMEOUT": "300"})
+             env_extra=trace_environment(log, QEMU_TIMEOUT="300"))
         paths += cycle_estimate.trace_calls(program, function, log)
         log.unlink()
     return paths
@@ -224,7 +231,7 @@ def cross_check(folder: Path):
     target = cycle_estimate.board("m4f")
     elf = build(target, "float", "cycle_loops") / "cycle_loops.elf"
     log = folder / "loops.log"
-    run("./run.sh", elf, env_extra={"QEMU_EXTRA": f"-d in_asm,exec,nochain -D {log}"})
+    run("./run.sh", elf, env_extra=trace_environment(log))
     program = cycle_estimate.Program(elf, target)
     checks = []
     for loop, expected in trm_cycles.EXPECTED_CYCLES.items():

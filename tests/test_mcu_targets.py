@@ -59,7 +59,7 @@ def test_cycle_trace_counts_the_function_alone_entry_to_return(tmp_path):
     board = cycle_estimate.board("m4f")
     elf = target_table.build(board, "float", "cycle_loops") / "cycle_loops.elf"
     log = tmp_path / "loops.log"
-    target_table.run("./run.sh", elf, env_extra={"QEMU_EXTRA": f"-d in_asm,exec,nochain -D {log}"})
+    target_table.run("./run.sh", elf, env_extra=target_table.trace_environment(log))
     program = cycle_estimate.Program(elf, board)
     (path,) = cycle_estimate.trace_calls(program, "loop_alu", log)
     assert len(path) == 1 + 100 * 18 + 1
