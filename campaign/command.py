@@ -20,6 +20,7 @@ from wmr_asmc.model import config as configuration
 from wmr_asmc.model.parameters import CONTROLLERS, ConfigError
 from wmr_asmc.util import files as output
 from wmr_asmc.util.arguments import positive_int
+from wmr_asmc.util.progress import significant
 
 from . import backend, runner, summary
 from .sampling import Ranges, draw
@@ -89,17 +90,22 @@ def run(args: argparse.Namespace) -> int:
     written = [args.out / "runs.csv", args.out / "summary.json"]
     if args.plot:
         from . import plots
-        written.append(plots.write_distributions(rows, args.out))
+        title = plots.campaign_title(config, args.runs, args.seed)
+        written.append(plots.write_distributions(rows, args.out, title))
         worst_seed = content["worst"]["seed"]
         written.append(plots.write_worst_path(_series_tables(config, worst_seed, args.backend),
-                                              worst_seed, args.out))
+                                              worst_seed, args.out, title,
+                                              draw(config, 0, worst_seed).control_rate))
     for kind in CONTROLLERS:
         entry = content["controllers"][kind]
-        print(f"{kind.upper():5s} converged {entry['converged']}/{entry['runs']} "
-              f"({entry['convergence_rate']:.1%}), median mse "
-              f"{entry['percentiles']['mse']['p50']}", file=sys.stderr)
-    print(f"{args.runs} runs x {len(CONTROLLERS)} controllers in {elapsed:.1f} s",
-          file=sys.stderr)
+        if not args.quiet:
+            print(f"{kind.upper():5s} converged {entry['converged']}/{entry['runs']} "
+                  f"({entry['convergence_rate']:.1%}), median mse "
+                  f"{significant(entry['percentiles']['mse']['p50'])}, "
+                  f"{entry['runs'] - entry['finite']} non-finite", file=sys.stderr)
+    if not args.quiet:
+        print(f"{args.runs} runs x {len(CONTROLLERS)} controllers in {elapsed:.3g} s",
+              file=sys.stderr)
     for path in written:
         print(path)
     return 0
@@ -120,7 +126,9 @@ def _replay(config, args: argparse.Namespace) -> int:
         written.append(path)
     if args.plot:
         from . import plots
-        written.append(plots.write_worst_path(tables, args.replay, args.out))
+        written.append(plots.write_worst_path(tables, args.replay, args.out,
+                                              plots.campaign_title(config, None, args.replay),
+                                              draw(config, 0, args.replay).control_rate))
     for path in written:
         print(path)
     return 0

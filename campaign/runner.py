@@ -10,17 +10,16 @@ from __future__ import annotations
 
 import concurrent.futures
 import os
-import sys
-import time
 import uuid
 from typing import Callable, Iterable
 
 from wmr_asmc.model.parameters import CONTROLLERS, Config
+from wmr_asmc.util.progress import Progress
 
 from . import backend
 from .sampling import SAMPLED_COLUMNS, Ranges, RunSample, draw, run_seeds
 
-__all__ = ["COLUMNS", "run_batch", "run_campaign", "Progress"]
+__all__ = ["COLUMNS", "run_batch", "run_campaign"]
 
 #: runs.csv columns, in order: the sampled run, the controller, its numbers.
 COLUMNS = SAMPLED_COLUMNS + ["controller"] + backend.METRIC_COLUMNS
@@ -32,29 +31,6 @@ def run_batch(config: Config, samples: list[RunSample], simulator: str | None = 
     scores = backend.run_many(config, jobs, simulator)
     return [{**sample.columns(), "controller": controller, **numbers}
             for (sample, controller), numbers in zip(jobs, scores)]
-
-
-class Progress:
-    """A one-line progress bar on stderr (runs done, rate, time left)."""
-
-    def __init__(self, total: int, enabled: bool = True, stream=sys.stderr):
-        self.total, self.enabled, self.stream = total, enabled, stream
-        self.done, self.start = 0, time.perf_counter()
-
-    def advance(self, count: int) -> None:
-        self.done += count
-        if not self.enabled:
-            return
-        elapsed = time.perf_counter() - self.start
-        rate = self.done / elapsed if elapsed > 0 else 0.0
-        left = (self.total - self.done) / rate if rate > 0 else 0.0
-        width = 30
-        filled = int(width * self.done / max(1, self.total))
-        print(f"\r  [{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total} runs"
-              f"  {rate:6.1f} runs/s  {left:5.0f} s left", end="", file=self.stream,
-              flush=True)
-        if self.done >= self.total:
-            print(file=self.stream, flush=True)
 
 
 def _batches(samples: list[RunSample], workers: int) -> list[list[RunSample]]:
@@ -89,11 +65,19 @@ def _dask(config, batches, address, progress, simulator) -> Iterable[tuple[int, 
                                  key=f"wmr-batch-{campaign}-{i}")
                    for i, batch in enumerate(batches)]
         order = {future.key: index for index, future in enumerate(futures)}
+        progress.set_note(_workers(client))
         for future in as_completed(futures):
             index = order[future.key]
             rows = future.result()
+            progress.set_note(_workers(client))
             progress.advance(len(batches[index]))
             yield index, rows
+
+
+def _workers(client) -> str:
+    """The Dask cluster's worker count, for the progress line."""
+    count = len(client.nthreads())
+    return f"{count} Dask worker{'s' if count != 1 else ''}"
 
 
 def run_campaign(config: Config, runs: int, seed: int, ranges: Ranges = Ranges(),
@@ -117,10 +101,12 @@ def run_campaign(config: Config, runs: int, seed: int, ranges: Ranges = Ranges()
     samples = [draw(config, index, run_seed, ranges) for index, run_seed in enumerate(seeds)]
     workers = workers or os.cpu_count() or 1
     batches = _batches(samples, workers)
-    bar = Progress(len(samples), progress)
     source: Callable = _dask if scheduler else _local
-    results = source(config, batches, scheduler if scheduler else workers, bar, simulator)
     ordered: list[list[dict] | None] = [None] * len(batches)
-    for index, rows in results:
-        ordered[index] = rows
+    with Progress(len(samples), "runs", "sweep", enabled=progress) as bar:
+        if not scheduler:
+            bar.set_note(f"{workers} local worker{'s' if workers != 1 else ''}")
+        for index, rows in source(config, batches, scheduler if scheduler else workers, bar,
+                                  simulator):
+            ordered[index] = rows
     return [row for rows in ordered for row in rows]

@@ -11,6 +11,7 @@ from wmr_asmc.model import names
 from wmr_asmc.model.parameters import CONTROLLERS, Config
 
 from wmr_asmc.util import files as output
+from wmr_asmc.util.progress import Progress, significant
 
 from . import metrics
 from .simulate import simulate
@@ -43,8 +44,10 @@ def resolve_config(args: argparse.Namespace) -> Config:
 def run(args: argparse.Namespace) -> int:
     config = resolve_config(args)
     _warn_about_sampling(config)
-    result = simulate(config, progress=not args.quiet)
     stem = f"{config.scenario.trajectory}_{config.scenario.controller}"
+    with Progress(config.scenario.duration, "s", f"simulate {stem}",
+                  enabled=not args.quiet) as bar:
+        result = simulate(config, progress=bar.set_done)
     csv_path = args.out / f"{stem}.csv"
     output.write_csv(csv_path, names.CSV_COLUMNS, result.data)
     values = metrics.tracking_metrics(result.table)
@@ -54,6 +57,10 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         from . import figures
         written += figures.write_figures({config.scenario.controller: result}, args.out, stem)
+    if not args.quiet:
+        print(f"{stem}: mse {significant(values['mse'])}, final error "
+              f"{significant(values['final_error'])}, torque TV "
+              f"{significant(values['torque_variation'])} N m/s", file=sys.stderr)
     for path in written:
         print(path)
     return 0

@@ -21,8 +21,8 @@ can show progress.  Times are ``t_k = k * dt`` (and
 from __future__ import annotations
 
 import functools
-import sys
 from dataclasses import dataclass
+from typing import Callable
 
 import casadi as ca
 import numpy as np
@@ -144,8 +144,12 @@ def _compiled(advance: ca.Function):
     return compiled.rollout(advance)
 
 
-def simulate(config: Config, progress: bool = False) -> Run:
-    """Simulate ``config``; rows at every sample t_k, k = 0 .. N, N = duration / period."""
+def simulate(config: Config, progress: Callable[[float], None] | None = None) -> Run:
+    """Simulate ``config``; rows at every sample t_k, k = 0 .. N, N = duration / period.
+
+    ``progress``, when given, is called between chunks with the simulated time
+    reached so far [s] (e.g. :meth:`wmr_asmc.util.progress.Progress.set_done`).
+    """
     period = config.sample_period
     samples = int(round(config.scenario.duration / period)) + 1
     step_dt = config.sim.dt
@@ -177,9 +181,8 @@ def simulate(config: Config, progress: bool = False) -> Run:
             joint = states[:, -1]
             rows.append(np.asarray(chunk_rows).T)
         done += count
-        if progress:
-            print(f"\r  simulated {done * period:8.2f} / {config.scenario.duration:g} s",
-                  end="" if done < samples else "\n", file=sys.stderr, flush=True)
+        if progress is not None:
+            progress((done - 1) * period)
     data = np.vstack(rows)
     heading = names.CSV_COLUMNS.index("theta_r")
     data[:, heading] = continuous_heading(data[:, heading])

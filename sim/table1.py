@@ -14,6 +14,7 @@ from pathlib import Path
 from wmr_asmc.model import config as configuration
 
 from wmr_asmc.util import files as output
+from wmr_asmc.util.progress import Progress
 
 from . import metrics
 from .simulate import simulate
@@ -41,15 +42,24 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
-def reproduce(preset: str = "paper", progress: bool = False) -> dict:
-    """(trajectory, controller) -> Run for the four cases of Table 1."""
+def reproduce(preset: str = "paper", progress: bool = False,
+              scenarios: tuple[str, ...] = ("line", "eight")) -> dict:
+    """(scenario, controller) -> Run for each scenario with SMC and ASMC.
+
+    One progress bar over the simulated time of all runs, named after the
+    run in progress.
+    """
+    configs = {(name, controller): configuration.scenario(name, controller, preset=preset)
+               for name in scenarios for controller in ("smc", "asmc")}
+    total = sum(config.scenario.duration for config in configs.values())
     runs = {}
-    for trajectory in ("line", "eight"):
-        for controller in ("smc", "asmc"):
-            if progress:
-                print(f"{trajectory} / {controller}:", file=__import__("sys").stderr)
-            config = configuration.scenario(trajectory, controller, preset=preset)
-            runs[trajectory, controller] = simulate(config, progress=progress)
+    with Progress(total, "s", "table1", enabled=progress) as bar:
+        for (name, controller), config in configs.items():
+            bar.set_description(f"table1 {name}/{controller}")
+            offset = bar.done
+            runs[name, controller] = simulate(
+                config, progress=lambda reached, offset=offset: bar.set_done(offset + reached))
+            bar.set_done(offset + config.scenario.duration)
     return runs
 
 
@@ -69,8 +79,10 @@ def format_table(measured: dict) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    runs = reproduce(args.preset, progress=not args.quiet)
-    measured = {case: metrics.tracking_metrics(result.table) for case, result in runs.items()}
+    scenarios = ("line", "eight", "payload") if args.out is not None else ("line", "eight")
+    runs = reproduce(args.preset, progress=not args.quiet, scenarios=scenarios)
+    measured = {case: metrics.tracking_metrics(result.table) for case, result in runs.items()
+                if case[0] != "payload"}
     print(f"Table 1 (preset {args.preset}; theta_e wrapped; chatter = mean |v_r - v| "
           "as the paper defines it; torque TV = real chattering)")
     print(format_table(measured))
@@ -82,13 +94,12 @@ def run(args: argparse.Namespace) -> int:
             {"trajectory": t, "controller": c, "metrics": m,
              "paper": PAPER_TABLE1[t, c]} for (t, c), m in measured.items()])
         for (trajectory, controller), result in runs.items():
+            if trajectory == "payload":
+                continue
             output.write_csv(args.out / f"{trajectory}_{controller}.csv", names.CSV_COLUMNS,
                              result.data)
-        for trajectory in ("line", "eight"):
-            pair = {c: runs[trajectory, c] for c in ("smc", "asmc")}
-            figures.write_figures(pair, args.out, f"fig_{trajectory}")
-        payload = {c: simulate(configuration.scenario("payload", c, preset=args.preset))
-                   for c in ("smc", "asmc")}
-        figures.write_figures(payload, args.out, "fig_payload")
+        for name in scenarios:
+            pair = {c: runs[name, c] for c in ("smc", "asmc")}
+            figures.write_figures(pair, args.out, f"fig_{name}")
         print(f"figures and data written to {args.out}")
     return 0

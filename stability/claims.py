@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Callable
 
 import casadi as ca
 import numpy as np
@@ -418,9 +419,20 @@ def check_reaching(checker: _Checker) -> dict:
 
 
 def check_claims(config: Config, settings: Settings | None = None,
-                 only: list[str] | None = None) -> list[dict]:
-    """Results of the Lyapunov claims, in the order of :data:`CLAIMS`."""
+                 only: list[str] | None = None,
+                 on_claim: Callable[[str], None] | None = None) -> list[dict]:
+    """Results of the Lyapunov claims, in the order of :data:`CLAIMS`.
+
+    ``on_claim(name)``, when given, is called as each claim's check starts
+    (progress).
+    """
     checker = _Checker(config, settings or Settings())
     checks = {"eq36": check_eq36, "eq36_vr_negative": check_eq36_negative,
               "eq40": check_eq40, "theorem1": check_theorem1, "reaching_smc": check_reaching}
-    return [checks[name](checker) for name in CLAIMS if only is None or name in only]
+    results = []
+    for name in CLAIMS:
+        if only is None or name in only:
+            if on_claim is not None:
+                on_claim(name)
+            results.append(checks[name](checker))
+    return results

@@ -12,6 +12,7 @@ from pathlib import Path
 
 from wmr_asmc.model import config as configuration
 from wmr_asmc.util.arguments import positive_int
+from wmr_asmc.util.progress import Progress
 
 from . import claims, report
 
@@ -28,12 +29,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="sampling seed (default %(default)s)")
     parser.add_argument("--claim", action="append", choices=report.ALL_CLAIMS,
                         help="check only this claim (repeatable)")
+    parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
 def run(args: argparse.Namespace) -> int:
     config = configuration.load(args.config) if args.config else configuration.from_mapping({})
     settings = claims.Settings(samples=args.samples, seed=args.seed)
-    results = report.run_check(config, settings, args.claim)
+    chosen = [name for name in report.ALL_CLAIMS if not args.claim or name in args.claim]
+    with Progress(len(chosen), "claims", "check", enabled=not args.quiet) as bar:
+        def starting(name: str) -> None:
+            bar.set_done(chosen.index(name))
+            bar.set_description(f"check {name}")
+
+        results = report.run_check(config, settings, args.claim, on_claim=starting)
+        bar.set_done(len(chosen))
     print(report.to_json(results) if args.json else report.to_text(results))
     sys.stdout.flush()
     return 0

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from typing import Callable
 
 import numpy as np
 
@@ -25,13 +26,19 @@ def settled_gain(config: Config) -> tuple[float, float]:
 
 
 def run_check(config: Config, settings: claims.Settings | None = None,
-              only: list[str] | None = None) -> list[dict]:
-    """Every result, in the order of :data:`ALL_CLAIMS`."""
+              only: list[str] | None = None,
+              on_claim: Callable[[str], None] | None = None) -> list[dict]:
+    """Every result, in the order of :data:`ALL_CLAIMS`.
+
+    ``on_claim(name)``, when given, is called as each check starts (progress).
+    """
     unknown = set(only or []) - set(ALL_CLAIMS)
     if unknown:
         raise ValueError(f"unknown claims {sorted(unknown)}; allowed: {', '.join(ALL_CLAIMS)}")
-    results = claims.check_claims(config, settings, only)
+    results = claims.check_claims(config, settings, only, on_claim)
     if only is None or "sampled_data" in only:
+        if on_claim is not None:
+            on_claim("sampled_data")
         settled = None
         if config.scenario.controller == "asmc" and not all(b > 0 for b in config.adaptive.gamma_max):
             settled = settled_gain(config)
