@@ -38,10 +38,11 @@ def run(args: argparse.Namespace) -> int:
     chosen = [name for name in report.ALL_CLAIMS if not args.claim or name in args.claim]
     with Progress(len(chosen), "claims", "check", enabled=not args.quiet) as bar:
         def starting(name: str) -> None:
-            bar.set_done(chosen.index(name))
+            bar.done = chosen.index(name)
             bar.set_description(f"check {name}")
 
         results = report.run_check(config, settings, args.claim, on_claim=starting)
+        bar.description = "check"
         bar.set_done(len(chosen))
     print(report.to_json(results) if args.json else report.to_text(results))
     sys.stdout.flush()
