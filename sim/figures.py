@@ -141,30 +141,40 @@ def _clip_to_run(axis, curves: list[tuple[str, np.ndarray, np.ndarray]], unit: s
 
 
 def _gamma_inset(axis, curves: list[tuple[str, np.ndarray, np.ndarray]], colours) -> None:
-    """Gamma_hat's rise: an inset over the start-up, and the settled value."""
-    rising = [(label, t, values) for label, t, values in curves
-              if values.size and np.ptp(values) > 0]
-    if not rising:
-        return
-    ends = []
-    for label, t, values in rising:
-        final = values[-1]
-        reached = np.flatnonzero(values - values[0] >= 0.95 * (final - values[0]))
-        ends.append(t[reached[0]] if reached.size else t[-1])
-    t_all = rising[0][1]
-    span = min(max(3 * max(ends), 20 * (t_all[1] - t_all[0]) if t_all.size > 1 else 0.1),
-               t_all[-1])
-    label, t, values = rising[-1]
-    summary = (f"{label.upper()}: 95 % of its rise by t = {ends[-1]:.2g} s, "
-               f"final {values[-1]:.4g}")
-    if span > 0.5 * (t_all[-1] - t_all[0]):
-        # A slow rise is visible on the main axis already.
-        axis.text(0.02, 0.96, summary, transform=axis.transAxes, fontsize=7, va="top")
-        return
-    inset = axis.inset_axes([0.42, 0.1, 0.54, 0.48])
+    """Gamma_hat's start-up rise in an inset, and its final value.
+
+    The rise is judged against the value at the end of the start-up share
+    of the run, so a later slow creep (law (30) under a persistent
+    disturbance) does not hide how fast the adaptation first acted.
+    """
+    rises = []
     for label, t, values in curves:
-        keep = t <= t[0] + span
-        inset.plot(t[keep], values[keep], color=colours.get(label), linewidth=0.9)
+        if values.size < 2:
+            continue
+        start_up = values[t <= t[0] + 2 * _START_UP * (t[-1] - t[0])]
+        target = start_up[-1] - values[0]
+        if target > 0:
+            reached = np.flatnonzero(values - values[0] >= 0.9 * target)
+            rises.append((label, t, values, float(t[reached[0]])))
+    if not rises:
+        moving = [(label, t, values) for label, t, values in curves
+                  if values.size and np.ptp(values) > 0]
+        if moving:
+            # No rise during the start-up (e.g. frozen by anti-windup): the axis shows it all.
+            label, t, values = moving[-1]
+            begins = float(t[np.argmax(values != values[0])])
+            axis.text(0.02, 0.96, f"{label.upper()}: rises from t = {begins:.3g} s; final "
+                      f"{values[-1]:.4g}", transform=axis.transAxes, fontsize=7, va="top")
+        return
+    label, t, values, rise = rises[-1]
+    summary = f"{label.upper()}: 90 % of the rise by t = {rise:.2g} s; final {values[-1]:.4g}"
+    step = t[1] - t[0]
+    span = min(max(3 * max(r[3] for r in rises), 20 * step), 2 * _START_UP * (t[-1] - t[0]))
+    inset = axis.inset_axes([0.42, 0.1, 0.54, 0.48])
+    for curve_label, curve_t, curve_values in curves:
+        keep = curve_t <= curve_t[0] + span
+        inset.plot(curve_t[keep], curve_values[keep], color=colours.get(curve_label),
+                   linewidth=0.9)
     inset.set_title(f"start-up, first {span:.2g} s\n{summary}", fontsize=7)
     inset.tick_params(labelsize=6)
     inset.grid(True, alpha=0.3)

@@ -4,6 +4,8 @@ lines, events, peaks, divergence, and the counts of runs a log axis cannot show.
 from __future__ import annotations
 
 import math
+import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -193,3 +195,12 @@ def test_plots_distributions_log_axes_nonfinite_count_threshold():
     # Every finite run is in a bin: 40 SMC + 37 ASMC per panel.
     counts = sum(patch.get_height() for patch in panels[0].patches)
     assert counts == 77
+
+
+def test_figures_readme_images_are_committed():
+    top = Path(__file__).resolve().parents[1]
+    readme = (top / "README.md").read_text(encoding="utf-8")
+    images = re.findall(r"!\[[^\]]*\]\((docs/figures/[^)]+\.png)\)", readme)
+    assert len(images) >= 6
+    for image in images:
+        assert (top / image).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", image
