@@ -117,3 +117,28 @@ def test_progress_sweep_summary_significant_digits(tmp_path, capsys):
         digits = re.sub(r"e.*|[^0-9]", "", median).lstrip("0")
         assert 1 <= len(digits) <= 4, median
     assert sum("(done)" in line for line in err.splitlines()) == 1
+
+
+def test_progress_sweep_on_dask_names_worker_count(tmp_path, capsys):
+    from dask.distributed import LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                      dashboard_address=None) as cluster:
+        status = cli.main(["sweep", "--config", "bench/sweep_eight.toml", "--runs", "2",
+                           "--out", str(tmp_path), "--scheduler", cluster.scheduler_address])
+    assert status == 0
+    lines = capsys.readouterr().err.splitlines()
+    progress_lines = [line for line in lines if line.startswith("sweep: ")]
+    assert progress_lines and all("2 Dask workers" in line for line in progress_lines)
+
+
+def test_progress_check_names_each_claim(capsys):
+    status = cli.main(["check", "--claim", "eq36", "--claim", "reaching_smc", "--samples", "500"])
+    assert status == 0
+    err = capsys.readouterr().err
+    assert "\r" not in err
+    lines = err.splitlines()
+    assert lines[0].startswith("check eq36: 0/2 claims")
+    assert lines[-1].startswith("check: 2/2 claims (done)")
+    assert cli.main(["check", "--claim", "eq36", "--samples", "500", "--quiet"]) == 0
+    assert capsys.readouterr().err == ""
