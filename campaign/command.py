@@ -95,7 +95,8 @@ def run(args: argparse.Namespace) -> int:
         worst_seed = content["worst"]["seed"]
         written.append(plots.write_worst_path(_series_tables(config, worst_seed, args.backend),
                                               worst_seed, args.out, title,
-                                              draw(config, 0, worst_seed).control_rate))
+                                              draw(config, 0, worst_seed).control_rate,
+                                              config.scenario.duration))
     for kind in CONTROLLERS:
         entry = content["controllers"][kind]
         if not args.quiet:
@@ -128,7 +129,8 @@ def _replay(config, args: argparse.Namespace) -> int:
         from . import plots
         written.append(plots.write_worst_path(tables, args.replay, args.out,
                                               plots.campaign_title(config, None, args.replay),
-                                              draw(config, 0, args.replay).control_rate))
+                                              draw(config, 0, args.replay).control_rate,
+                                              config.scenario.duration))
     for path in written:
         print(path)
     return 0

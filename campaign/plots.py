@@ -102,11 +102,12 @@ def write_distributions(rows: list[dict], out: Path, title: str = "") -> Path:
 
 
 def worst_path_figure(series: dict[str, dict[str, np.ndarray]], seed: int, title: str = "",
-                      control_rate: float | None = None):
+                      control_rate: float | None = None, duration: float | None = None):
     """Path, position error and Gamma_hat of one run, both controllers (not saved).
 
-    A controller's curves stop where it diverged (:func:`sim.figures.divergence_time`),
-    marked with an x and named in the legend.
+    A controller's curves stop where it diverged (:func:`sim.figures.divergence_time`;
+    a series that ends before ``duration`` [s] diverged at its end), marked
+    with an x and named in the legend.
     """
     import matplotlib
     matplotlib.use("Agg")
@@ -118,7 +119,7 @@ def worst_path_figure(series: dict[str, dict[str, np.ndarray]], seed: int, title
     path_axis.plot(first["x_r"][0], first["y_r"][0], "ko", label="reference at t = 0")
     states = []
     for kind, table in series.items():
-        when = divergence_time(table)
+        when = divergence_time(table, duration)
         keep = np.asarray(table["t"]) < when if when is not None else slice(None)
         colour = COLOURS.get(kind)
         name = kind.upper() + (f", diverged at t = {when:.3g} s" if when is not None else "")
@@ -167,7 +168,8 @@ def worst_path_figure(series: dict[str, dict[str, np.ndarray]], seed: int, title
 
 
 def write_worst_path(series: dict[str, dict[str, np.ndarray]], seed: int, out: Path,
-                     title: str = "", control_rate: float | None = None) -> Path:
+                     title: str = "", control_rate: float | None = None,
+                     duration: float | None = None) -> Path:
     """``worst_path.png``: see :func:`worst_path_figure`."""
-    return save_png(worst_path_figure(series, seed, title, control_rate),
+    return save_png(worst_path_figure(series, seed, title, control_rate, duration),
                     Path(out) / "worst_path.png")

@@ -164,6 +164,10 @@ def test_plots_worst_run_cut_at_divergence_and_labelled():
     assert np.all(np.isfinite(drawn)) and drawn.max() <= figures.DIVERGED_POSITION_ERROR
     assert backend.CONVERGED_POSITION in _constant_lines(error_axis, horizontal=True)
     assert any("diverged" in text.get_text() for text in figure.legends[0].get_texts())
+    # A series cut short at its divergence (by the simulator) is labelled the same way.
+    cut = {name: values[:501] for name, values in _series(None).items()}
+    figure = plots.worst_path_figure({"asmc": cut}, 7, "campaign", duration=10.0)
+    assert "ASMC diverged at t = 5 s" in figure.get_suptitle()
 
 
 def _rows(nonfinite_asmc: int):
