@@ -55,7 +55,7 @@ def reproduce(preset: str = "paper", progress: bool = False,
     runs = {}
     with Progress(total, "s", "table1", enabled=progress) as bar:
         for (name, controller), config in configs.items():
-            bar.set_description(f"table1 {name}/{controller}")
+            bar.set_item(f"{name}/{controller}")
             offset = bar.done
             runs[name, controller] = simulate(
                 config, progress=lambda reached, offset=offset: bar.set_done(offset + reached))

@@ -39,10 +39,9 @@ def run(args: argparse.Namespace) -> int:
     with Progress(len(chosen), "claims", "check", enabled=not args.quiet) as bar:
         def starting(name: str) -> None:
             bar.done = chosen.index(name)
-            bar.set_description(f"check {name}")
+            bar.set_item(name)
 
         results = report.run_check(config, settings, args.claim, on_claim=starting)
-        bar.description = "check"
         bar.set_done(len(chosen))
     print(report.to_json(results) if args.json else report.to_text(results))
     sys.stdout.flush()

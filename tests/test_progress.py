@@ -70,7 +70,7 @@ def test_progress_quiet_prints_nothing():
 def test_progress_terminal_bar_is_tqdm():
     stream = io.StringIO()
     with Progress(4, "claims", "check", stream=stream, terminal=True) as bar:
-        bar.set_description("check eq36")
+        bar.set_item("eq36")
         bar.advance(4)
     text = stream.getvalue()
     assert "\r" in text and "4/4 claims" in text and "check eq36" in text

@@ -85,6 +85,7 @@ class Progress:
         self.interval = interval
         self.done = 0.0
         self.note = ""
+        self.item = ""
         self.start = time.monotonic()
         self._last_line = -math.inf
         self._closed = False
@@ -92,7 +93,8 @@ class Progress:
         if self.enabled and self.terminal:
             from tqdm import tqdm
 
-            self._bar = tqdm(total=total, unit=f" {unit}", desc=description, file=self.stream,
+            self._bar = tqdm(total=self._count(total), unit=f" {unit}", desc=description,
+                             file=self.stream,
                              dynamic_ncols=_has_width(self.stream), ncols=_FALLBACK_WIDTH,
                              leave=True,
                              bar_format="{desc}: {percentage:3.0f}%|{bar}| {n_fmt}/{total_fmt}"
@@ -115,12 +117,18 @@ class Progress:
         else:
             self._show()
 
-    def set_description(self, description: str) -> None:
-        """What is being worked on now (e.g. the current claim)."""
-        self.description = description
+    def set_item(self, item: str) -> None:
+        """What is being worked on now (e.g. the current claim), shown after the
+        description while the work runs and dropped from the final line."""
+        self.item = item
         if self._bar is not None and not self._closed:
-            self._bar.set_description_str(description, refresh=False)
+            self._bar.set_description_str(self._label(), refresh=False)
         self._show()
+
+    def _label(self, finished: bool = False) -> str:
+        if self.item and not finished:
+            return f"{self.description} {self.item}" if self.description else self.item
+        return self.description
 
     def set_note(self, note: str) -> None:
         """Extra state at the end of the line (e.g. "2 workers")."""
@@ -136,6 +144,7 @@ class Progress:
             return
         if self._bar is not None:
             self._bar.n = self._count(self.done)
+            self._bar.set_description_str(self._label(finished=True), refresh=False)
             self._bar.set_postfix_str(self._tail(finished=True), refresh=False)
             self._bar.close()
         else:
@@ -190,7 +199,8 @@ class Progress:
     def _line(self, finished: bool = False) -> None:
         self._last_line = time.monotonic()
         elapsed = time.monotonic() - self.start
-        head = f"{self.description}: " if self.description else ""
+        label = self._label(finished)
+        head = f"{label}: " if label else ""
         state = "done" if finished else f"{100 * self.done / max(self.total, 1e-300):.0f}%"
         print(f"{head}{_number(self.done)}/{_number(self.total)} {self.unit} ({state}), "
               f"{elapsed:.1f} s, {self._tail(finished)}", file=self.stream, flush=True)
