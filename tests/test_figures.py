@@ -208,3 +208,24 @@ def test_figures_readme_images_are_committed():
     assert len(images) >= 6
     for image in images:
         assert (top / image).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", image
+
+
+def test_figures_diverged_run_cut_and_labelled():
+    # At 100 Hz the unbounded paper law passes the sampling limit 2 eps / T_s and diverges.
+    config = configuration.scenario("eight", "asmc").with_values(
+        scenario={"duration": 40.0}, sim={"control_rate": 100.0})
+    run = simulate(config)
+    with np.errstate(all="ignore"):
+        error = np.hypot(run.table["x_e"], run.table["y_e"])
+        assert not np.all(error < figures.DIVERGED_POSITION_ERROR)
+        figure = figures.build_figure({"asmc": run})
+    labels = [text.get_text() for text in figure.legends[0].get_texts()]
+    diverged = [label for label in labels if label.startswith("ASMC diverged at t = ")]
+    assert len(diverged) == 1
+    when = float(diverged[0].split("= ")[1].split(" s")[0])
+    first_bad = run.table["t"][np.argmax(~(error < figures.DIVERGED_POSITION_ERROR))]
+    assert when == pytest.approx(first_bad, rel=1e-3)
+    x_e_panel = _panel(figure, "x_e")
+    curve = x_e_panel.get_lines()[0]
+    assert np.all(np.isfinite(curve.get_ydata()))
+    assert np.max(curve.get_xdata()) < when
