@@ -68,7 +68,7 @@ class Progress:
     ----------
     total : units of work in all
     unit : what one unit is, for the text ("runs", "s", "claims")
-    description : the verb or the work, shown first ("sweep", "eight / asmc")
+    description : the verb, shown first ("sweep", "table1"); see :meth:`set_item`
     enabled : False prints nothing (``--quiet``)
     stream : where to write (stderr)
     terminal : force the bar (True) or plain lines (False); default: ``stream.isatty()``
