@@ -20,12 +20,11 @@ from __future__ import annotations
 import casadi as ca
 
 from . import motor, names, robot, tracking
-from .symbols import unpack
+from .symbols import unpack, vector
+from .table import CONTROLLERS
 
 __all__ = ["kinematic_velocity", "kinematic_velocity_rate", "saturation", "control_law",
            "CONTROLLERS"]
-
-CONTROLLERS = ("smc", "asmc")
 
 
 def saturation(surface, epsilon):
@@ -49,8 +48,8 @@ def kinematic_velocity_rate(error, velocity, reference_velocity, reference_accel
     rule through (5); using it avoids differentiating the rotation of (5) and
     so the redundant trigonometry that would bring into the generated C.
     """
-    error_symbol = ca.SX.sym("q_e", 3)
-    reference_symbol = ca.SX.sym("p_r", 2)
+    error_symbol = vector("q_e", names.TRACKING_ERROR)
+    reference_symbol = vector("p_r", names.VELOCITY)
     commanded = kinematic_velocity(error_symbol, reference_symbol, k1, k2, k3)
     arguments = ca.vertcat(error_symbol, reference_symbol)
     direction = ca.vertcat(
@@ -99,9 +98,11 @@ def control_law(kind: str, pose, velocity, reference, state, parameters) -> dict
     p = unpack(parameters, names.CONTROLLER_PARAMETERS)
     motor_constants = (p["armature_resistance"], p["torque_constant"],
                        p["back_emf_constant"], p["gear_ratio"])
-    reference_pose, reference_velocity = reference[0:3], reference[3:5]
-    reference_acceleration = reference[5:7]
-    integral, gamma = state[0:2], state[2:4]
+    reference_pose = reference[names.REFERENCE.group("pose")]
+    reference_velocity = reference[names.REFERENCE.group("velocity")]
+    reference_acceleration = reference[names.REFERENCE.group("acceleration")]
+    integral = state[names.CONTROLLER_STATE.group("integral")]
+    gamma = state[names.CONTROLLER_STATE.group("gamma")]
 
     error = tracking.tracking_error(pose, reference_pose)
     commanded = kinematic_velocity(error, reference_velocity, p["k1"], p["k2"], p["k3"])
@@ -115,7 +116,7 @@ def control_law(kind: str, pose, velocity, reference, state, parameters) -> dict
         gamma_rate = ca.vertcat(p["rho_1"], p["rho_2"]) * surface * switching  # (30)
     else:
         gain = ca.vertcat(p["switching_gain_1"], p["switching_gain_2"])       # (28)
-        gamma_rate = ca.SX.zeros(2)
+        gamma_rate = ca.SX.zeros(gamma.numel())
     inverse = robot.input_matrix_inverse(p["mass"], p["inertia"], p["wheel_separation"],
                                          p["wheel_radius"])
     torque = ca.mtimes(inverse, commanded_rate + p["beta"] * velocity_error + gain * switching)
@@ -162,10 +163,12 @@ def sampled_update(state, update_rate, parameters) -> ca.SX:
     """
     p = unpack(parameters, names.CONTROLLER_PARAMETERS)
     advanced = state + p["sample_period"] * update_rate
+    integral = advanced[names.CONTROLLER_STATE.group("integral")]
+    gamma = advanced[names.CONTROLLER_STATE.group("gamma")]
     parts = []
     for i, bound in enumerate((p["integral_limit_1"], p["integral_limit_2"])):
         limit = motor.effective_limit(bound)
-        parts.append(ca.fmin(ca.fmax(advanced[i], -limit), limit))
+        parts.append(ca.fmin(ca.fmax(integral[i], -limit), limit))
     for i, bound in enumerate((p["gamma_max_1"], p["gamma_max_2"])):
-        parts.append(ca.fmin(advanced[2 + i], motor.effective_limit(bound)))
+        parts.append(ca.fmin(gamma[i], motor.effective_limit(bound)))
     return ca.vertcat(*parts)
