@@ -33,6 +33,13 @@ GROUPS = [
      "plant parameters (units: model/names.py)"),
     ("WMR_NP_MOTOR", "WMR_MOTOR_PARAMETER", "MOTOR_PARAMETERS", "motor constants of (48)"),
     ("WMR_NCSV", "WMR_CSV", "CSV_COLUMNS", "simulation CSV columns (spec section 8)"),
+    ("WMR_NTRUTH", "WMR_TRUTH", "TRUTH",
+     "per period beyond the row: true error, delta (25), integral, saturated"),
+    ("WMR_NLYAPUNOV_SAMPLE", "WMR_LYAPUNOV_SAMPLE", "LYAPUNOV_SAMPLE",
+     "per row, what the second metrics pass (max V) reads"),
+    ("WMR_NMETRICS_ACCUMULATOR", "WMR_METRICS_ACCUMULATOR", "METRICS_ACCUMULATOR",
+     "running state of the metrics over a run"),
+    ("WMR_NMETRICS", "WMR_METRIC", "METRICS", "the metrics of a run (wmr_metrics_final)"),
 ]
 
 
@@ -59,6 +66,8 @@ def dimensions_header() -> str:
         lines.append("")
     lines.append("/* The CSV header row, columns in WMR_CSV_* order. */")
     lines.append(f'#define WMR_CSV_HEADER "{",".join(names.CSV_COLUMNS)}"')
+    lines.append("/* The metric names, in WMR_METRIC_* order, as an initializer list. */")
+    lines.append("#define WMR_METRIC_NAMES " + ", ".join(f'"{n}"' for n in names.METRICS))
     lines += ["", "#endif /* WMR_GENERATED_DIMENSIONS_H */", ""]
     return "\n".join(lines)
 

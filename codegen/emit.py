@@ -71,7 +71,12 @@ def _signature(function: ca.Function) -> str:
 
 
 def compress(function: ca.Function) -> ca.Function:
-    """The same Function (name, inputs, outputs) with common subexpressions merged."""
+    """The same Function (name, inputs, outputs) with common subexpressions merged.
+
+    A Function of calls (the closed-loop period: Switches over blocks of plant
+    steps) keeps its structure; its scalar parts are merged where they are built."""
+    if not function.is_a("SXFunction"):
+        return function
     inputs = function.sx_in()
     return ca.Function(function.name(), inputs, function.call(inputs),
                        function.name_in(), function.name_out(), {"cse": True})

@@ -95,6 +95,28 @@ def _sample(name: str, size: int, rng, presets) -> np.ndarray:
         return np.array([uniform(0, 60)])
     if name == "dt":
         return np.array([rng.choice([1e-3, 1e-2])])
+    if name == "noise":
+        return uniform(-0.01, 0.01, size)
+    if name == "steps":
+        return np.array([float(rng.choice([0, 1, 2, 5, 10]))])
+    if name in ("adaptive",):
+        return np.array([float(rng.integers(2))])
+    if name in ("tracking_error",):
+        return np.array([uniform(-8, 8), uniform(-8, 8), uniform(-3, 3)])
+    if name in ("surface", "gamma", "gamma_star"):
+        return uniform(0, 2, size) if name != "surface" else uniform(-1, 1, size)
+    if name == "window_start":
+        return np.array([uniform(0, 60)])
+    if name in ("row", "truth", "lyapunov_sample"):
+        values = uniform(-2, 2, size)
+        if name == "truth":
+            values[names.TRUTH.index("saturated")] = float(rng.integers(2))
+        return values
+    if name == "accumulator":
+        values = uniform(0, 5, size)
+        values[names.METRICS_ACCUMULATOR.index("samples")] = float(rng.integers(0, 100))
+        values[names.METRICS_ACCUMULATOR.index("finite")] = 1.0
+        return values
     raise ValueError(f"codegen.vectors: no sampler for Function input {name!r}")
 
 
@@ -209,6 +231,8 @@ def vectors_header(built: dict[str, ca.Function]) -> str:
              f"#define WMR_TV_FLOAT_TOLERANCE {_number(FLOAT_TOLERANCE)}", "",
              "/* X(name) for every Function with vectors. */",
              "#define WMR_TV_FUNCTIONS(X) \\"]
+    # A Function without inputs (the metrics' start value) has no rows to vary.
+    built = {name: function for name, function in built.items() if function.n_in() > 0}
     lines += [f"    X({name}) \\" for name in built]
     lines += ["", ""]
     for name, function in built.items():

@@ -151,7 +151,84 @@ enum wmr_csv_index {
     WMR_CSV_VOLT_L = 23,
 };
 
+/* model.names.TRUTH: per period beyond the row: true error, delta (25), integral, saturated */
+#define WMR_NTRUTH 8
+enum wmr_truth_index {
+    WMR_TRUTH_X_E = 0,
+    WMR_TRUTH_Y_E = 1,
+    WMR_TRUTH_THETA_E = 2,
+    WMR_TRUTH_DELTA_1 = 3,
+    WMR_TRUTH_DELTA_2 = 4,
+    WMR_TRUTH_INTEGRAL_V = 5,
+    WMR_TRUTH_INTEGRAL_W = 6,
+    WMR_TRUTH_SATURATED = 7,
+};
+
+/* model.names.LYAPUNOV_SAMPLE: per row, what the second metrics pass (max V) reads */
+#define WMR_NLYAPUNOV_SAMPLE 7
+enum wmr_lyapunov_sample_index {
+    WMR_LYAPUNOV_SAMPLE_X_E = 0,
+    WMR_LYAPUNOV_SAMPLE_Y_E = 1,
+    WMR_LYAPUNOV_SAMPLE_THETA_E = 2,
+    WMR_LYAPUNOV_SAMPLE_S1 = 3,
+    WMR_LYAPUNOV_SAMPLE_S2 = 4,
+    WMR_LYAPUNOV_SAMPLE_GAMMA1 = 5,
+    WMR_LYAPUNOV_SAMPLE_GAMMA2 = 6,
+};
+
+/* model.names.METRICS_ACCUMULATOR: running state of the metrics over a run */
+#define WMR_NMETRICS_ACCUMULATOR 24
+enum wmr_metrics_accumulator_index {
+    WMR_METRICS_ACCUMULATOR_SAMPLES = 0,
+    WMR_METRICS_ACCUMULATOR_FIRST_T = 1,
+    WMR_METRICS_ACCUMULATOR_LAST_T = 2,
+    WMR_METRICS_ACCUMULATOR_SUM_ABS_X_E = 3,
+    WMR_METRICS_ACCUMULATOR_SUM_ABS_Y_E = 4,
+    WMR_METRICS_ACCUMULATOR_SUM_ABS_THETA_E = 5,
+    WMR_METRICS_ACCUMULATOR_SUM_ERROR_NORM = 6,
+    WMR_METRICS_ACCUMULATOR_SUM_SPEED_ERROR = 7,
+    WMR_METRICS_ACCUMULATOR_TORQUE_VARIATION = 8,
+    WMR_METRICS_ACCUMULATOR_VOLTAGE_VARIATION = 9,
+    WMR_METRICS_ACCUMULATOR_PREVIOUS_TAU_R = 10,
+    WMR_METRICS_ACCUMULATOR_PREVIOUS_TAU_L = 11,
+    WMR_METRICS_ACCUMULATOR_PREVIOUS_VOLT_R = 12,
+    WMR_METRICS_ACCUMULATOR_PREVIOUS_VOLT_L = 13,
+    WMR_METRICS_ACCUMULATOR_FINAL_ERROR = 14,
+    WMR_METRICS_ACCUMULATOR_FINAL_POSITION_ERROR = 15,
+    WMR_METRICS_ACCUMULATOR_FINAL_HEADING_ERROR = 16,
+    WMR_METRICS_ACCUMULATOR_GAMMA_STAR_1 = 17,
+    WMR_METRICS_ACCUMULATOR_GAMMA_STAR_2 = 18,
+    WMR_METRICS_ACCUMULATOR_MAX_GAMMA = 19,
+    WMR_METRICS_ACCUMULATOR_MAX_INTEGRAL = 20,
+    WMR_METRICS_ACCUMULATOR_SATURATED_SAMPLES = 21,
+    WMR_METRICS_ACCUMULATOR_MAX_LYAPUNOV = 22,
+    WMR_METRICS_ACCUMULATOR_FINITE = 23,
+};
+
+/* model.names.METRICS: the metrics of a run (wmr_metrics_final) */
+#define WMR_NMETRICS 16
+enum wmr_metric_index {
+    WMR_METRIC_X_E = 0,
+    WMR_METRIC_Y_E = 1,
+    WMR_METRIC_THETA_E = 2,
+    WMR_METRIC_MSE = 3,
+    WMR_METRIC_CHATTER = 4,
+    WMR_METRIC_TORQUE_VARIATION = 5,
+    WMR_METRIC_VOLTAGE_VARIATION = 6,
+    WMR_METRIC_FINAL_ERROR = 7,
+    WMR_METRIC_FINAL_POSITION_ERROR = 8,
+    WMR_METRIC_FINAL_HEADING_ERROR = 9,
+    WMR_METRIC_MAX_LYAPUNOV = 10,
+    WMR_METRIC_MAX_GAMMA = 11,
+    WMR_METRIC_GAMMA_STAR_1 = 12,
+    WMR_METRIC_GAMMA_STAR_2 = 13,
+    WMR_METRIC_MAX_INTEGRAL = 14,
+    WMR_METRIC_SATURATED_FRACTION = 15,
+};
+
 /* The CSV header row, columns in WMR_CSV_* order. */
 #define WMR_CSV_HEADER "t,x,y,theta,v,w,x_r,y_r,theta_r,v_r,w_r,x_e,y_e,theta_e,e_v,e_w,s1,s2,gamma1,gamma2,tau_r,tau_l,volt_r,volt_l"
+/* The metric names, in WMR_METRIC_* order, as an initializer list. */
+#define WMR_METRIC_NAMES "x_e", "y_e", "theta_e", "mse", "chatter", "torque_variation", "voltage_variation", "final_error", "final_position_error", "final_heading_error", "max_lyapunov", "max_gamma", "gamma_star_1", "gamma_star_2", "max_integral", "saturated_fraction"
 
 #endif /* WMR_GENERATED_DIMENSIONS_H */

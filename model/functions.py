@@ -168,10 +168,13 @@ def closed_loop_rk4(kind: str) -> ca.Function:
 
 
 def build_all() -> dict[str, ca.Function]:
-    """Every exported Function by name (what codegen writes to generated/)."""
+    """Every exported Function by name (what codegen writes to generated/), the
+    closed loop of :mod:`model.closed_loop` included."""
     built = [kinematics(), wheel_speeds(), motor_voltage(), motor_torque(), plant_ode(),
              plant_rk4(), tracking_error(), error_dynamics(), reference.line(),
              reference.eight()]
     for kind in controller.CONTROLLERS:
         built += [control_law_function(kind), controller_step(kind), closed_loop_rk4(kind)]
+    from . import closed_loop  # it builds on this module's Functions
+    built += closed_loop.build_all()
     return {function.name(): function for function in built}

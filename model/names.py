@@ -18,6 +18,10 @@ __all__ = [
     "PLANT_PARAMETERS",
     "MOTOR_PARAMETERS",
     "CSV_COLUMNS",
+    "TRUTH",
+    "LYAPUNOV_SAMPLE",
+    "METRICS_ACCUMULATOR",
+    "METRICS",
 ]
 
 #: Posture q = [x, y, theta] (2) [m, m, rad].
@@ -88,4 +92,31 @@ CSV_COLUMNS = [
     "x_r", "y_r", "theta_r", "v_r", "w_r",
     "x_e", "y_e", "theta_e", "e_v", "e_w", "s1", "s2", "gamma1", "gamma2",
     "tau_r", "tau_l", "volt_r", "volt_l",
+]
+
+#: Per closed-loop period, beyond the row: the true tracking error (5) of the
+#: plant (theta_e unwrapped), the lumped uncertainty delta (25) per channel,
+#: the integral of e_c and whether a voltage saturated (1) or not (0).
+TRUTH = ["x_e", "y_e", "theta_e", "delta_1", "delta_2", "integral_v", "integral_w",
+         "saturated"]
+
+#: What the second metrics pass (max V with the run's Gamma*) reads per row.
+LYAPUNOV_SAMPLE = ["x_e", "y_e", "theta_e", "s1", "s2", "gamma1", "gamma2"]
+
+#: Running state of the metrics over a run's rows, in row order.
+METRICS_ACCUMULATOR = [
+    "samples", "first_t", "last_t",
+    "sum_abs_x_e", "sum_abs_y_e", "sum_abs_theta_e", "sum_error_norm", "sum_speed_error",
+    "torque_variation", "voltage_variation",
+    "previous_tau_r", "previous_tau_l", "previous_volt_r", "previous_volt_l",
+    "final_error", "final_position_error", "final_heading_error",
+    "gamma_star_1", "gamma_star_2", "max_gamma", "max_integral", "saturated_samples",
+    "max_lyapunov", "finite",
+]
+
+#: The metrics of a run: Table 1's (51) and chattering measures, then the campaign's.
+METRICS = [
+    "x_e", "y_e", "theta_e", "mse", "chatter", "torque_variation", "voltage_variation",
+    "final_error", "final_position_error", "final_heading_error", "max_lyapunov",
+    "max_gamma", "gamma_star_1", "gamma_star_2", "max_integral", "saturated_fraction",
 ]

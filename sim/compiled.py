@@ -1,11 +1,10 @@
 """A rollout Function compiled to machine code, cached on disk.
 
-CasADi writes the C of one sample step ``wmr_sample_step(joint, t, dt, gains,
-world) -> (joint_next, row)``; a fixed loop (below) calls it for every sample of a
-run and writes the rows straight into a numpy buffer.  CasADi's own
-``mapaccum`` evaluates the same step interpreted (about 4.5 us a sample) or,
-when code-generated, through a hierarchy of copies (about 1.8 us a sample);
-the loop runs it at the speed of the C simulator (about 0.4 us).
+CasADi writes the C of the closed-loop period ``wmr_<kind>_period``
+(:mod:`model.closed_loop`); a fixed loop (below) calls it for every sample of
+a chunk and writes the rows and truth straight into numpy buffers.  CasADi's
+own ``mapaccum`` evaluates the same period interpreted, much slower; the loop
+runs it at the speed of the C simulator.
 
 The shared library is keyed by the SHA-256 of its C source, so a changed
 model never reuses a stale build, and is written to a temporary name and
@@ -32,82 +31,99 @@ from wmr_asmc.util.cache import cache_directory
 __all__ = ["Rollout", "rollout"]
 
 _LOOP = r"""
-/* The loop over samples: row k is evaluated at joint state k.  joint_last
- * receives the state of the last row, joint_next the state after it (where
- * a following chunk starts). */
-int wmr_rollout(const casadi_real *joint_start, const casadi_real *times, int count,
-                const casadi_real *dt, const casadi_real *gains, const casadi_real *world,
-                casadi_real *rows, casadi_real *joint_last, casadi_real *joint_next)
+/* The loop over samples: row k is evaluated at state k.  plant_last and
+ * state_last receive the state of the last row, plant_next and state_next
+ * the state after it (where a following chunk starts). */
+int wmr_rollout(const casadi_real *plant_start, const casadi_real *state_start,
+                const casadi_real *noise, const casadi_real *start, const casadi_real *middle,
+                const casadi_real *end, const casadi_real *times, int count,
+                const casadi_real *dt, const casadi_real *steps, const casadi_real *gains,
+                const casadi_real *world, casadi_real *rows, casadi_real *truth,
+                casadi_real *plant_last, casadi_real *state_last, casadi_real *plant_next,
+                casadi_real *state_next)
 {
-    casadi_real joint[@NJ@], following[@NJ@];
+    casadi_real plant[@NX@], state[@NZ@], plant_following[@NX@], state_following[@NZ@];
     const casadi_real *arg[@SZ_ARG@];
     casadi_real *res[@SZ_RES@];
     casadi_int iw[@SZ_IW@ + 1];
-    casadi_real w[@SZ_W@ + 1];
+    static casadi_real w[@SZ_W@ + 1];
     int k, i;
-    for (i = 0; i < @NJ@; ++i) joint[i] = joint_start[i];
-    arg[2] = dt; arg[3] = gains; arg[4] = world;
+    for (i = 0; i < @NX@; ++i) plant[i] = plant_start[i];
+    for (i = 0; i < @NZ@; ++i) state[i] = state_start[i];
+    arg[7] = dt; arg[8] = steps; arg[9] = gains; arg[10] = world;
     for (k = 0; k < count; ++k) {
-        arg[0] = joint; arg[1] = times + k;
-        res[0] = following; res[1] = rows + (long)k * @NROW@;
-        if (wmr_sample_step(arg, res, iw, w, 0)) return 1;
-        for (i = 0; i < @NJ@; ++i) {
-            joint_last[i] = joint[i];
-            joint[i] = following[i];
+        arg[0] = plant; arg[1] = state; arg[2] = noise + (long)k * @NX@;
+        arg[3] = start + (long)k * @NREF@; arg[4] = middle + (long)k * @NREF@;
+        arg[5] = end + (long)k * @NREF@; arg[6] = times + k;
+        res[0] = plant_following; res[1] = state_following;
+        res[2] = rows + (long)k * @NROW@; res[3] = truth + (long)k * @NTRUTH@;
+        if (@NAME@(arg, res, iw, w, 0)) return 1;
+        for (i = 0; i < @NX@; ++i) {
+            plant_last[i] = plant[i];
+            plant[i] = plant_following[i];
+        }
+        for (i = 0; i < @NZ@; ++i) {
+            state_last[i] = state[i];
+            state[i] = state_following[i];
         }
     }
-    for (i = 0; i < @NJ@; ++i) joint_next[i] = joint[i];
+    for (i = 0; i < @NX@; ++i) plant_next[i] = plant[i];
+    for (i = 0; i < @NZ@; ++i) state_next[i] = state[i];
     return 0;
 }
 """
 
 
 class Rollout:
-    """``run(joint, times, dt, gains, world) -> (rows, joint_last, joint_next)``:
-    the rows, the state at the last row and the state after it."""
+    """``run(plant, state, noise, start, middle, end, times, dt, steps, gains, world)
+    -> (rows, truth, (plant, state) at the last row, (plant, state) after it)``."""
 
-    def __init__(self, library: Path, joint_size: int, row_size: int):
+    def __init__(self, library: Path, period: ca.Function):
         self._library = ctypes.CDLL(str(library))
         self._function = self._library.wmr_rollout
         pointer = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
-        self._function.argtypes = [pointer, pointer, ctypes.c_int, pointer, pointer, pointer,
-                                   pointer, pointer, pointer]
+        self._function.argtypes = ([pointer] * 7 + [ctypes.c_int] + [pointer] * 10)
         self._function.restype = ctypes.c_int
-        self.joint_size, self.row_size = joint_size, row_size
+        self.sizes = [period.numel_in(0), period.numel_in(1), period.numel_out(2),
+                      period.numel_out(3)]
 
-    def run(self, joint, times, dt, gains, world):
-        times = np.ascontiguousarray(times, dtype=np.float64)
-        rows = np.empty((len(times), self.row_size))
-        last, following = np.empty(self.joint_size), np.empty(self.joint_size)
-        status = self._function(np.ascontiguousarray(joint, dtype=np.float64), times,
-                                len(times), np.array([dt], dtype=np.float64),
-                                np.ascontiguousarray(gains, dtype=np.float64),
-                                np.ascontiguousarray(world, dtype=np.float64), rows, last,
-                                following)
+    def run(self, plant, state, noise, start, middle, end, times, dt, steps, gains, world):
+        def array(values):
+            return np.ascontiguousarray(values, dtype=np.float64)
+
+        plant_size, state_size, row_size, truth_size = self.sizes
+        times = array(times)
+        count = len(times)
+        rows, truth = np.empty((count, row_size)), np.empty((count, truth_size))
+        last = np.empty(plant_size), np.empty(state_size)
+        following = np.empty(plant_size), np.empty(state_size)
+        status = self._function(
+            array(plant), array(state), array(noise), array(np.asarray(start).T),
+            array(np.asarray(middle).T), array(np.asarray(end).T), times, count,
+            np.array([dt], dtype=np.float64), np.array([steps], dtype=np.float64),
+            array(gains), array(world), rows, truth, *last, *following)
         if status != 0:
-            raise RuntimeError("compiled rollout: the step returned an error")
-        return rows, last, following
+            raise RuntimeError("compiled rollout: the period returned an error")
+        return rows, truth, last, following
 
 
-def rollout(advance: ca.Function) -> Rollout | None:
-    """The compiled loop over ``advance``, or None without a compiler.
-
-    ``advance`` must be named ``wmr_sample_step`` (a name of our own: a plain
-    ``advance`` would bind to the legacy glibc regexp function of that name).
-    """
-    if advance.name() != "wmr_sample_step":
-        raise ValueError(f"advance is named {advance.name()!r}, must be 'wmr_sample_step'")
+def rollout(period: ca.Function) -> Rollout | None:
+    """The compiled loop over ``period`` (``wmr_<kind>_period``), or None without a compiler."""
+    if not period.name().startswith("wmr_"):
+        raise ValueError(f"period is named {period.name()!r}, must start with 'wmr_'")
     compiler = shutil.which(os.environ.get("CC", "cc"))
     if os.environ.get("WMR_ASMC_COMPILE", "1") == "0" or compiler is None:
         return None
     with tempfile.TemporaryDirectory() as folder:
-        generator = ca.CodeGenerator("advance.c", {"with_header": False})
-        generator.add(advance)
+        generator = ca.CodeGenerator("period.c", {"with_header": False})
+        generator.add(period)
         generator.generate(folder + "/")
-        source = (Path(folder) / "advance.c").read_text()
-    sizes = {"@NJ@": advance.numel_in(0), "@NROW@": advance.numel_out(1),
-             "@SZ_ARG@": advance.sz_arg(), "@SZ_RES@": advance.sz_res(),
-             "@SZ_IW@": advance.sz_iw(), "@SZ_W@": advance.sz_w()}
+        source = (Path(folder) / "period.c").read_text()
+    sizes = {"@NAME@": period.name(), "@NX@": period.numel_in(0), "@NZ@": period.numel_in(1),
+             "@NREF@": period.numel_in(3), "@NROW@": period.numel_out(2),
+             "@NTRUTH@": period.numel_out(3),
+             "@SZ_ARG@": period.sz_arg(), "@SZ_RES@": period.sz_res(),
+             "@SZ_IW@": period.sz_iw(), "@SZ_W@": period.sz_w()}
     loop = _LOOP
     for marker, value in sizes.items():
         loop = loop.replace(marker, str(value))
@@ -136,4 +152,4 @@ def rollout(advance: ca.Function) -> Rollout | None:
         finally:
             source_path.unlink(missing_ok=True)
             Path(temporary).unlink(missing_ok=True)
-    return Rollout(library, advance.numel_in(0), advance.numel_out(1))
+    return Rollout(library, period)

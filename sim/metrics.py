@@ -1,48 +1,100 @@
-"""Tracking metrics of eq. (51) and a real chattering measure (spec section 7)."""
+"""Tracking metrics of eq. (51), chattering measures and the campaign's numbers.
+
+Every number is computed by the model's metrics Functions
+(:mod:`model.closed_loop`: ``wmr_metrics_update`` over the rows in order,
+``wmr_metrics_lyapunov`` for max V, ``wmr_metrics_final``), evaluated here by
+CasADi as a ``mapaccum``; the C simulator and the firmware call the same
+Functions generated into C.  ``x_e``, ``y_e``, ``theta_e``: mean absolute
+error over the N samples [m, m, rad], theta_e wrapped to (-pi, pi];
+``mse``: the paper's "MSE", mean sqrt(x_e^2 + y_e^2 + theta_e^2), eq. (51);
+``chatter``: the paper's "chatter", mean |v_r - v| [m/s] (a velocity error);
+``torque_variation``, ``voltage_variation``: total variation of both wheels'
+torque [N m/s] and voltage [V/s] per second of run, which measures real
+chattering; ``final_error``: sqrt(x_e^2 + y_e^2 + theta_e^2) at the last sample.
+"""
 
 from __future__ import annotations
 
+import functools
+
+import casadi as ca
 import numpy as np
 
-__all__ = ["tracking_metrics", "wrap_angle", "METRIC_NAMES"]
+from wmr_asmc.model import closed_loop, names
 
-METRIC_NAMES = ["x_e", "y_e", "theta_e", "mse", "chatter",
-                "torque_variation", "voltage_variation", "final_error"]
+__all__ = ["tracking_metrics", "run_metrics", "wrap_angle", "METRIC_NAMES"]
+
+#: The Table 1 metrics (the first entries of :data:`model.names.METRICS`).
+METRIC_NAMES = names.METRICS[:names.METRICS.index("final_error") + 1]
+
+#: Rows per mapaccum evaluation (bounds its memory).
+_CHUNK = 20000
 
 
 def wrap_angle(angle: np.ndarray) -> np.ndarray:
-    """Wrap to (-pi, pi]."""
+    """Wrap to (-pi, pi] (for figures)."""
     wrapped = np.mod(angle + np.pi, 2 * np.pi) - np.pi
     return np.where(wrapped == -np.pi, np.pi, wrapped)
 
 
-def tracking_metrics(table: dict[str, np.ndarray]) -> dict[str, float]:
-    """Metrics of one run from its CSV columns.
+@functools.lru_cache(maxsize=1)
+def _functions():
+    return (closed_loop.metrics_start(), closed_loop.metrics_update(),
+            closed_loop.metrics_lyapunov(), closed_loop.metrics_final())
 
-    ``x_e``, ``y_e``, ``theta_e``: mean absolute error over the N samples [m, m, rad];
-    ``mse``: the paper's "MSE", mean sqrt(x_e^2 + y_e^2 + theta_e^2), eq. (51);
-    ``chatter``: the paper's "chatter", mean |v_r - v| [m/s] (a velocity error);
-    ``torque_variation``, ``voltage_variation``: total variation of both wheels'
-    torque [N m/s] and voltage [V/s] per second of run, which measures real chattering;
-    ``final_error``: sqrt(x_e^2 + y_e^2 + theta_e^2) at the last sample.
+
+@functools.lru_cache(maxsize=32)
+def _accumulated(which: int, count: int) -> ca.Function:
+    return _functions()[which].mapaccum(f"metrics_{which}_{count}", count)
+
+
+def run_metrics(rows: np.ndarray, truth: np.ndarray, controller_parameters, adaptive: bool,
+                window_start: float = np.inf, lyapunov: bool = True) -> dict[str, float]:
+    """Every metric of :data:`model.names.METRICS` of one run, and ``finite``.
+
+    ``rows``: (N, len(CSV_COLUMNS)); ``truth``: (N, len(TRUTH)); ``window_start``
+    [s]: the final window of the convergence test opens there; without
+    ``lyapunov`` max_lyapunov stays -inf (it needs a second pass).
     """
-    x_e, y_e = np.asarray(table["x_e"]), np.asarray(table["y_e"])
-    theta_e = wrap_angle(np.asarray(table["theta_e"]))
-    t = np.asarray(table["t"])
-    duration = float(t[-1] - t[0]) if len(t) > 1 else 1.0
+    start, _, _, final = _functions()
+    accumulator = np.asarray(start()["accumulator"]).ravel()
+    gains = np.asarray(controller_parameters, dtype=float)
+    flag = 1.0 if adaptive else 0.0
+    samples = []
+    with np.errstate(all="ignore"):
+        for first in range(0, len(rows), _CHUNK):
+            block = slice(first, min(first + _CHUNK, len(rows)))
+            count = block.stop - block.start
+            states, sample = _accumulated(1, count)(accumulator, rows[block].T, truth[block].T,
+                                                    window_start, gains, flag)
+            accumulator = np.asarray(states)[:, -1]
+            samples.append(np.asarray(sample))
+        if lyapunov:
+            for sample in samples:
+                accumulator = np.asarray(_accumulated(2, sample.shape[1])(
+                    accumulator, sample, gains, flag))[:, -1]
+        values = np.asarray(final(accumulator)).ravel()
+    result = {name: float(value) for name, value in zip(names.METRICS, values)}
+    result["finite"] = float(accumulator[names.METRICS_ACCUMULATOR.index("finite")])
+    return result
 
-    def variation(left: str, right: str) -> float:
-        total = np.abs(np.diff(table[left])).sum() + np.abs(np.diff(table[right])).sum()
-        return float(total / duration)
 
-    norm = np.sqrt(x_e**2 + y_e**2 + theta_e**2)
-    return {
-        "x_e": float(np.mean(np.abs(x_e))),
-        "y_e": float(np.mean(np.abs(y_e))),
-        "theta_e": float(np.mean(np.abs(theta_e))),
-        "mse": float(np.mean(norm)),
-        "chatter": float(np.mean(np.abs(np.asarray(table["v_r"]) - np.asarray(table["v"])))),
-        "torque_variation": variation("tau_r", "tau_l"),
-        "voltage_variation": variation("volt_r", "volt_l"),
-        "final_error": float(norm[-1]),
-    }
+def tracking_metrics(table: dict[str, np.ndarray]) -> dict[str, float]:
+    """The Table 1 metrics (:data:`METRIC_NAMES`) of one run from its columns.
+
+    ``table`` holds CSV columns by name (missing ones count as zero) and, when
+    the run has them, the truth entries as ``truth_<name>``
+    (:attr:`sim.simulate.Run.table`); without them the row's own tracking
+    error is the true one (a run without sensor noise).
+    """
+    count = len(table["t"])
+    rows = np.column_stack([np.asarray(table[n], float) if n in table else np.zeros(count)
+                            for n in names.CSV_COLUMNS])
+    truth = np.column_stack([
+        np.asarray(table[f"truth_{n}"], float) if f"truth_{n}" in table
+        else np.asarray(table[n], float) if n in names.TRACKING_ERROR and n in table
+        else np.zeros(count) for n in names.TRUTH])
+    # Gains only enter V, which these metrics do not report.
+    gains = np.ones(len(names.CONTROLLER_PARAMETERS))
+    values = run_metrics(rows, truth, gains, adaptive=False, lyapunov=False)
+    return {name: values[name] for name in METRIC_NAMES}

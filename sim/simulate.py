@@ -1,21 +1,19 @@
-"""Closed-loop rollouts evaluated by CasADi as a whole (no per-step Python).
+"""Closed-loop rollouts: the generated period Function, one call per sample.
 
-Two modes (spec section 8, ``sim.control_rate``):
+The loop is :func:`model.closed_loop.period` (``wmr_<kind>_period``), the same
+Function the C simulator, the campaign and the firmware run; this module only
+samples the reference at the sample times (t_k, and t_k + dt/2, t_k + dt in
+continuous mode) and hands the state from one period to the next.  Two modes
+(spec section 8, ``sim.control_rate``): continuous (``control_rate = 0``, one
+RK4 step of the joint ODE of plant and controller per ``dt``) and sampled
+(the firmware step at each sample, its voltage held over ``steps_per_sample``
+plant RK4 steps).
 
-* continuous (``control_rate = 0``): the controller states are integrated with
-  the plant, one RK4 step of the joint ODE per ``dt``
-  (:func:`model.functions.closed_loop_rk4`);
-* sampled: at each controller sample the firmware step
-  (:func:`model.functions.controller_step`) gives the voltages, which are held
-  (zero-order hold) over ``steps_per_sample`` plant RK4 steps, and advances
-  the controller state by one step, exactly as firmware runs it.
-
-A run evaluates one CasADi step Function per sample: compiled to machine code
-with a fixed loop around it (:mod:`sim.compiled`, cached on disk), or, without
-a C compiler, interpreted by CasADi as a ``mapaccum`` over the samples; the
-two give the same bits (tested).  Runs are evaluated in chunks so long runs
-can show progress.  Times are ``t_k = k * dt`` (and
-``t_k + j * dt`` inside a sample), which the C simulator reproduces.
+A run calls the period compiled to machine code with a fixed loop around it
+(:mod:`sim.compiled`, cached on disk), or, without a C compiler, interpreted
+by CasADi as a ``mapaccum`` over the samples; the two give the same bits
+(tested).  Runs are evaluated in chunks so long runs can show progress.
+Times are ``t_k = k * (steps_per_sample * dt)``, as the C simulator forms them.
 """
 
 from __future__ import annotations
@@ -27,33 +25,34 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from wmr_asmc.model import functions, names, reference
+from wmr_asmc.model import closed_loop, names, reference
 from wmr_asmc.model.parameters import Config
 
 from . import compiled
 
-__all__ = ["Run", "simulate", "sample_step", "continuous_heading", "CHUNK"]
+__all__ = ["Run", "simulate", "rollout", "period_function", "continuous_heading", "CHUNK"]
 
-#: Samples per CasADi evaluation; progress is reported between chunks.
+#: Samples per evaluation; progress is reported between chunks.
 CHUNK = 10000
-#: Up to this many plant steps per sample are unrolled into the step itself.
-_UNROLLED = 20
-#: Common subexpressions merged; it reorders no arithmetic, so values keep their bits.
-_MERGED = {"cse": True}
 
 
 @dataclass
 class Run:
-    """Result of one simulation: the CSV table and the final states."""
+    """Result of one simulation: the CSV table, the per-row truth and the final states."""
 
     config: Config
     data: np.ndarray                 #: (samples, len(CSV_COLUMNS))
-    final_plant_state: np.ndarray    #: (5,)
-    final_controller_state: np.ndarray  #: (4,)
+    final_plant_state: np.ndarray    #: (len(PLANT_STATE),)
+    final_controller_state: np.ndarray  #: (len(CONTROLLER_STATE),)
+    truth: np.ndarray | None = None  #: (samples, len(TRUTH))
 
     @property
     def table(self) -> dict[str, np.ndarray]:
-        return {name: self.data[:, i] for i, name in enumerate(names.CSV_COLUMNS)}
+        """CSV columns by name, and the truth entries as ``truth_<name>``."""
+        table = {name: self.data[:, i] for i, name in enumerate(names.CSV_COLUMNS)}
+        if self.truth is not None:
+            table.update({f"truth_{name}": self.truth[:, i] for i, name in enumerate(names.TRUTH)})
+        return table
 
 
 def continuous_heading(raw: np.ndarray) -> np.ndarray:
@@ -61,7 +60,7 @@ def continuous_heading(raw: np.ndarray) -> np.ndarray:
 
     The reference gives atan2(y_r', x_r') in (-pi, pi] (the control law only
     needs its sine and cosine); a jump of more than pi between samples is a
-    branch change, undone by a whole turn.  sim/c/main.c does the same sums in
+    branch change, undone by a whole turn.  sim/c/run.c does the same sums in
     the same order, so both simulators write the same bits.
     """
     steps = np.diff(raw)
@@ -69,113 +68,75 @@ def continuous_heading(raw: np.ndarray) -> np.ndarray:
     return raw + np.concatenate([[0.0], np.cumsum(turns)])
 
 
-def _row(t, plant_state, controller_state, reference_sample, law) -> ca.SX:
-    """One CSV row (spec section 8 order) from the law's outputs."""
-    return ca.vertcat(t, plant_state, reference_sample[0:5], law["tracking_error"],
-                      law["velocity_error"], law["surface"], controller_state[2:4],
-                      law["torque"], law["voltage"])
+@functools.lru_cache(maxsize=4)
+def period_function(kind: str) -> ca.Function:
+    """``wmr_<kind>_period`` (built once per process)."""
+    return closed_loop.period(kind)
 
 
-def sample_step(config: Config) -> ca.Function:
-    """``advance(joint_state, t, dt, gains, world) -> (joint_state_next, row)``.
+@functools.lru_cache(maxsize=4)
+def _compiled(kind: str):
+    return compiled.rollout(period_function(kind))
 
-    One sample of the run: ``joint_state`` is the plant state then the
-    controller state (9); ``gains`` and ``world`` are the controller and plant
-    parameter vectors, inputs rather than constants, so one compiled step
-    serves every configuration of the same structure.
+
+@functools.lru_cache(maxsize=32)
+def _reference(trajectory: str, x_text: str, y_text: str) -> ca.Function:
+    return reference.build_named(trajectory, x_text, y_text)
+
+
+@functools.lru_cache(maxsize=64)
+def _mapped(function: ca.Function, count: int) -> ca.Function:
+    return function.map(count)
+
+
+def _references(config: Config, times: np.ndarray) -> list[np.ndarray]:
+    """Reference samples (7, count) at t_k, t_k + dt/2, t_k + dt (sampled: t_k thrice)."""
+    trajectory = _mapped(_reference(config.scenario.trajectory, config.reference.x,
+                                    config.reference.y), len(times))
+    start = np.asarray(trajectory(times.reshape(1, -1)))
+    if config.sim.control_rate > 0:
+        return [start, start, start]
+    dt = config.sim.dt
+    return [start, np.asarray(trajectory((times + dt / 2).reshape(1, -1))),
+            np.asarray(trajectory((times + dt).reshape(1, -1)))]
+
+
+def rollout(config: Config, noise: np.ndarray | None = None, progress: bool = False,
+            chunk: int = CHUNK):
+    """Rows, truth and the state at the last row of one run of ``config``.
+
+    ``noise``: (samples, len(PLANT_STATE)) measurement noise of the sampled
+    controller (None: none).  Returns ``(rows, truth, plant_state, controller_state)``.
     """
-    return _sample_step(config.scenario.controller, config.scenario.trajectory,
-                        config.reference.x, config.reference.y,
-                        config.sim.control_rate > 0, config.steps_per_sample)
-
-
-@functools.lru_cache(maxsize=32)
-def _sample_step(kind, trajectory_name, x_text, y_text, sampled, per_sample) -> ca.Function:
-    trajectory = reference.build_named(trajectory_name, x_text, y_text)
-    joint = ca.SX.sym("joint", len(names.PLANT_STATE) + len(names.CONTROLLER_STATE))
-    t, dt = ca.SX.sym("t"), ca.SX.sym("dt")
-    gains = ca.SX.sym("gains", len(names.CONTROLLER_PARAMETERS))
-    world = ca.SX.sym("world", len(names.PLANT_PARAMETERS))
-    plant_state, state = joint[:5], joint[5:]
-    sample = trajectory(t)
-    if not sampled:
-        law = dict(zip(functions.LAW_OUTPUTS,
-                       functions.control_law_function(kind)(plant_state[0:3], plant_state[3:5],
-                                                            sample, state, gains)))
-        following = ca.vertcat(*functions.closed_loop_rk4(kind)(
-            plant_state, state, sample, trajectory(t + dt / 2), trajectory(t + dt),
-            t, dt, gains, world))
-        # The row's law evaluation is the RK4 step's first stage again: merge them.
-        return ca.Function("wmr_sample_step", [joint, t, dt, gains, world],
-                           [following, _row(t, plant_state, state, sample, law)], _MERGED)
-    step = dict(zip(functions.STEP_OUTPUTS,
-                    functions.controller_step(kind)(plant_state[0:3], plant_state[3:5],
-                                                    sample, state, gains)))
-    # Zero-order hold: per_sample plant RK4 steps at t + j dt with the voltage held.
-    plant = functions.plant_rk4()
-    held = plant_state
-    for j in range(per_sample) if per_sample <= _UNROLLED else ():
-        held = plant(held, step["voltage"], t + j * dt, dt, world)
-    if per_sample > _UNROLLED:
-        offsets = ca.DM(np.arange(per_sample, dtype=float)).T
-        plant_symbol, voltage_symbol = ca.MX.sym("plant", 5), ca.MX.sym("voltage", 2)
-        time_symbol, dt_symbol = ca.MX.sym("t"), ca.MX.sym("dt")
-        world_symbol = ca.MX.sym("world", world.numel())
-        hold = ca.Function("hold", [plant_symbol, voltage_symbol, time_symbol, dt_symbol,
-                                    world_symbol],
-                           [plant.mapaccum(per_sample)(plant_symbol, voltage_symbol,
-                                                       time_symbol + offsets * dt_symbol,
-                                                       dt_symbol, world_symbol)[:, -1]])
-        law = ca.Function("law", [joint, t, gains], [
-            step["voltage"], step["state_next"], _row(t, plant_state, state, sample, step)])
-        inputs = [ca.MX.sym("joint", joint.numel()), ca.MX.sym("t"), ca.MX.sym("dt"),
-                  ca.MX.sym("gains", gains.numel()), ca.MX.sym("world", world.numel())]
-        voltage, state_next, row = law(inputs[0], inputs[1], inputs[3])
-        following = ca.vertcat(hold(inputs[0][:5], voltage, inputs[1], inputs[2], inputs[4]),
-                               state_next)
-        return ca.Function("wmr_sample_step", inputs, [following, row])
-    return ca.Function("wmr_sample_step", [joint, t, dt, gains, world],
-                       [ca.vertcat(held, step["state_next"]),
-                        _row(t, plant_state, state, sample, step)], _MERGED)
-
-
-@functools.lru_cache(maxsize=32)
-def _compiled(advance: ca.Function):
-    return compiled.rollout(advance)
-
-
-def simulate(config: Config, progress: bool = False) -> Run:
-    """Simulate ``config``; rows at every sample t_k, k = 0 .. N, N = duration / period."""
+    kind = config.scenario.controller
     period = config.sample_period
     samples = int(round(config.scenario.duration / period)) + 1
-    step_dt = config.sim.dt
-    per_sample = config.steps_per_sample
-    advance = sample_step(config)
-    runner = _compiled(advance)
+    step_dt, per_sample = config.sim.dt, config.steps_per_sample
+    steps = float(per_sample) if config.sim.control_rate > 0 else 0.0
+    if steps > closed_loop.MAX_STEPS:
+        raise ValueError(f"steps_per_sample = {per_sample}: at most {closed_loop.MAX_STEPS}")
+    runner = _compiled(kind)
     gains = np.asarray(config.controller_vector(), dtype=float)
     world = np.asarray(config.plant_vector(), dtype=float)
-    joint = np.concatenate([np.asarray(config.scenario.q0, float), [0.0, 0.0],
-                            config.initial_controller_state()])
-    rows = []
-    rollouts: dict[int, ca.Function] = {}
-    done = 0
+    plant = np.concatenate([np.asarray(config.scenario.q0, float), [0.0, 0.0]])
+    state = np.asarray(config.initial_controller_state(), dtype=float)
+    last = (plant, state)
+    rows, truths, done = [], [], 0
     while done < samples:
-        count = min(CHUNK, samples - done)
+        count = min(chunk, samples - done)
         times = np.arange(done, done + count, dtype=float) * (per_sample * step_dt)
+        start, middle, end = _references(config, times)
+        chunk_noise = (np.zeros((count, len(names.PLANT_STATE))) if noise is None
+                       else np.asarray(noise[done:done + count], dtype=float))
         if runner is not None:
-            chunk_rows, final, joint = runner.run(joint, times, step_dt, gains, world)
-            rows.append(chunk_rows)
+            chunk_rows, chunk_truth, last, (plant, state) = runner.run(
+                plant, state, chunk_noise, start, middle, end, times, step_dt, steps, gains, world)
         else:
-            if count not in rollouts:
-                rollouts[count] = advance.mapaccum(count)
-            states, chunk_rows = rollouts[count](joint, times.reshape(1, -1), step_dt,
-                                                 gains, world)
-            states = np.asarray(states)
-            # Column j is the state after sample j; the last row is at t_N, so the
-            # run's final state is the one before the last advance.
-            final = states[:, -2] if count > 1 else joint
-            joint = states[:, -1]
-            rows.append(np.asarray(chunk_rows).T)
+            chunk_rows, chunk_truth, last, (plant, state) = _interpreted(
+                kind, count, plant, state, chunk_noise, start, middle, end, times, step_dt,
+                steps, gains, world)
+        rows.append(chunk_rows)
+        truths.append(chunk_truth)
         done += count
         if progress:
             print(f"\r  simulated {done * period:8.2f} / {config.scenario.duration:g} s",
@@ -183,5 +144,27 @@ def simulate(config: Config, progress: bool = False) -> Run:
     data = np.vstack(rows)
     heading = names.CSV_COLUMNS.index("theta_r")
     data[:, heading] = continuous_heading(data[:, heading])
-    return Run(config=config, data=data, final_plant_state=final[:5],
-               final_controller_state=final[5:])
+    return data, np.vstack(truths), last[0], last[1]
+
+
+@functools.lru_cache(maxsize=16)
+def _accumulated(kind: str, count: int) -> ca.Function:
+    return period_function(kind).mapaccum(f"rollout_{count}", count, 2)
+
+
+def _interpreted(kind, count, plant, state, noise, start, middle, end, times, dt, steps, gains,
+                 world):
+    """The chunk by CasADi's own evaluator (a mapaccum over the period)."""
+    plants, states, rows, truth = _accumulated(kind, count)(
+        plant, state, noise.T, start, middle, end, times.reshape(1, -1), dt, steps, gains, world)
+    plants, states = np.asarray(plants), np.asarray(states)
+    # Column j is the state after sample j: the state of the last row is column -2.
+    last = ((plants[:, -2], states[:, -2]) if count > 1 else (plant, state))
+    return (np.asarray(rows).T, np.asarray(truth).T, last, (plants[:, -1], states[:, -1]))
+
+
+def simulate(config: Config, progress: bool = False) -> Run:
+    """Simulate ``config``; rows at every sample t_k, k = 0 .. N, N = duration / period."""
+    data, truth, plant, state = rollout(config, progress=progress)
+    return Run(config=config, data=data, final_plant_state=plant,
+               final_controller_state=state, truth=truth)

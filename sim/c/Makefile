@@ -1,4 +1,4 @@
-# Thin C simulator: generated/double/ plus main.c, nothing else.
+# The C simulator: generated/double/ plus run.c (the driver) and main.c (the command line).
 #   make                 build/wmr_sim (-O2)
 #   make SANITIZE=1      build-sanitize/wmr_sim (ASan + UBSan)
 GENERATED := ../../generated
@@ -16,7 +16,7 @@ BUILD := $(BUILD_ROOT)/build
 endif
 # The raw CasADi Functions only (the typed controller API is not needed here).
 SOURCES := $(filter-out %_controller.c,$(wildcard $(GENERATED)/double/wmr_*.c))
-OBJECTS := $(patsubst $(GENERATED)/double/%.c,$(BUILD)/%.o,$(SOURCES)) $(BUILD)/main.o
+OBJECTS := $(patsubst $(GENERATED)/double/%.c,$(BUILD)/%.o,$(SOURCES)) $(BUILD)/run.o $(BUILD)/main.o
 
 .PHONY: all clean
 all: $(BUILD)/wmr_sim
@@ -27,7 +27,7 @@ $(BUILD)/wmr_sim: $(OBJECTS)
 $(BUILD)/%.o: $(GENERATED)/double/%.c $(GENERATED)/double/%.h | $(BUILD)
 	$(CC) $(WARNINGS) $(OPTIMIZE) -c $< -o $@
 
-$(BUILD)/main.o: main.c sensor_noise.h $(wildcard $(GENERATED)/double/*.h) $(GENERATED)/wmr_dimensions.h | $(BUILD)
+$(BUILD)/run.o $(BUILD)/main.o: $(BUILD)/%.o: %.c run.h sensor_noise.h $(wildcard $(GENERATED)/double/*.h) $(GENERATED)/wmr_dimensions.h | $(BUILD)
 	$(CC) $(WARNINGS) $(OPTIMIZE) -I$(GENERATED) -I$(GENERATED)/double -c $< -o $@
 
 $(BUILD):

@@ -1,6 +1,6 @@
-/* Seeded additive sensor noise, shared by the thin C simulator (sim/c/main.c)
- * and the campaign runner (campaign/c/campaign_sim.c), so a campaign run and
- * its replay through the simulator draw the same numbers. */
+/* Seeded additive sensor noise of the C simulator (sim/c/run.c): single runs
+ * and the batch mode draw the same numbers for the same seed, so a campaign
+ * run and its replay agree. */
 #ifndef WMR_SENSOR_NOISE_H
 #define WMR_SENSOR_NOISE_H
 

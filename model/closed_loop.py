@@ -1,0 +1,359 @@
+"""The closed loop around the law, one control period at a time, and its metrics.
+
+Every runner (the Python simulation, the C simulator in single and batch mode,
+the campaign, the firmware's processor-in-the-loop) is a thin driver of these
+Functions; none of them re-writes the loop, the metrics or V.
+
+``wmr_<kind>_period(plant_state, controller_state, noise, reference_start,
+reference_mid, reference_end, t, dt, steps, controller_parameters,
+plant_parameters) -> (plant_state_next, controller_state_next, row, truth)``
+
+* ``steps >= 1``, sampled mode (``sim.control_rate > 0``): the controller
+  ``wmr_<kind>_step`` sees the plant state plus ``noise`` and the reference
+  sample ``reference_start`` at t; its voltage is held (zero-order hold, as
+  firmware does) over ``steps`` plant RK4 steps of ``dt`` from t + j dt,
+  j = 0 .. steps - 1; the controller state advances by one sample.
+* ``steps = 0``, continuous mode (``sim.control_rate = 0``): one RK4 step of
+  the joint ODE of plant and continuous-time law over ``dt``, the reference
+  sampled by the caller at t, t + dt/2, t + dt (``noise`` must be zero).
+
+``row`` is the trace row of :data:`model.names.CSV_COLUMNS` at t (theta_r as
+the reference gives it, in (-pi, pi]; the caller makes the column continuous);
+``truth`` (:data:`model.names.TRUTH`) is what the campaign needs beyond it:
+the true tracking error (5) of the plant, not of the noisy measurement, the
+lumped uncertainty delta = v_dot_true - E_nominal tau of (25) (E_nominal from
+the controller's own parameters), the integral of e_c and the saturation flag.
+The reference is an input, so one generated Function serves every trajectory.
+
+The variable number of plant steps per sample.  CasADi Functions have no
+run-time loop count, and the count must stay an input (one generated period
+serves every control rate).  The hold writes ``steps`` in binary: for each bit
+b (:data:`HOLD_BITS` of them) a ``Function.conditional`` (a Switch, of which
+generated C evaluates only the taken branch) either passes the state through
+or runs a block of 2^b RK4 steps (the block of 2^(b-1) called twice).  The bits are taken from the lowest, so
+the steps still run in order j = 0, 1, 2, ... with the step counter j carried
+in the hold's accumulator and the time t + j dt formed exactly as a fixed loop
+forms it: the numbers are the bits of a plain loop over ``wmr_plant_rk4``.
+Each block is a small C function calling the one below it twice, so code size
+and work memory grow with the number of bits only, and a sample at 1 kHz with dt = 1 ms pays one Switch per bit beyond its
+one RK4 step.  (A separate hold Function with the loop in every runner would
+put a piece of the loop back into each of them; unrolling a maximum count with
+masks would pay the maximum on every sample.)
+
+Metrics: ``wmr_metrics_start() -> accumulator``, ``wmr_metrics_update(
+accumulator, row, truth, window_start, controller_parameters, adaptive) ->
+(accumulator_next, lyapunov_sample)`` once per row in order,
+``wmr_metrics_lyapunov(accumulator, lyapunov_sample, controller_parameters,
+adaptive)`` once per stored ``lyapunov_sample`` after the run, and
+``wmr_metrics_final(accumulator) -> metrics`` (:data:`model.names.METRICS`).
+The second pass exists for ``max_lyapunov`` alone: V2 needs Gamma*_i =
+max_k |delta_i(t_k)|, the smallest bound for which the hypothesis of (40)
+holds on the run, known only at its end; the runner stores the seven numbers
+of :data:`model.names.LYAPUNOV_SAMPLE` per row and replays them.  Sums are
+plain running sums in row order (so C, Python and firmware agree bit for bit).
+
+``wmr_lyapunov(tracking_error, surface, gamma, gamma_star,
+controller_parameters, adaptive) -> (v1, v2, v)``: V1 (34), V2 (35) (without
+the Gamma terms for SMC, ``adaptive = 0``) and V = (V1 + s's/2) + Gamma terms.
+The stability checks, the metrics and the campaign all use it.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+
+from . import controller, functions, names
+from .symbols import unpack, vector
+
+__all__ = ["period", "lyapunov", "metrics_start", "metrics_update", "metrics_lyapunov",
+           "metrics_final", "build_all", "HOLD_BITS", "MAX_STEPS", "nominal_world"]
+
+#: Bits of the plant step count per sample the hold decomposes.
+HOLD_BITS = 20
+#: Largest ``steps`` a period accepts (runners reject larger counts).
+MAX_STEPS = 2**HOLD_BITS - 1
+
+_PERIOD_INPUTS = ["plant_state", "controller_state", "noise", "reference_start",
+                  "reference_mid", "reference_end", "t", "dt", "steps",
+                  "controller_parameters", "plant_parameters"]
+_PERIOD_OUTPUTS = ["plant_state_next", "controller_state_next", "row", "truth"]
+#: Common subexpressions merged; it reorders no arithmetic, so values keep their bits.
+_MERGED = {"cse": True}
+
+
+def _period_symbols():
+    return [vector("plant_state", names.PLANT_STATE),
+            vector("controller_state", names.CONTROLLER_STATE),
+            vector("noise", names.PLANT_STATE),
+            *[vector(f"reference_{w}", names.REFERENCE) for w in ("start", "mid", "end")],
+            ca.SX.sym("t"), ca.SX.sym("dt"), ca.SX.sym("steps"),
+            vector("controller_parameters", names.CONTROLLER_PARAMETERS),
+            vector("plant_parameters", names.PLANT_PARAMETERS)]
+
+
+def _pose(state):
+    return state[names.PLANT_STATE.index("x"):len(names.POSE)]
+
+
+def _velocity(state):
+    return state[len(names.POSE):len(names.PLANT_STATE)]
+
+
+def nominal_world(controller_parameters) -> ca.SX:
+    """The world the controller believes in (plant parameters from its own nominal
+    robot and motor; no disturbance, no payload)."""
+    known = unpack(controller_parameters, names.CONTROLLER_PARAMETERS)
+    return ca.vertcat(*[known[name] if name in known else 0 for name in names.PLANT_PARAMETERS])
+
+
+def _row(t, plant_state, controller_state, reference_sample, law) -> ca.SX:
+    """One trace row in the order of :data:`model.names.CSV_COLUMNS`."""
+    gamma = [names.CONTROLLER_STATE.index(n) for n in ("gamma_1", "gamma_2")]
+    parts = {"t": t, **dict(zip(names.PLANT_STATE, ca.vertsplit(plant_state))),
+             **dict(zip(names.REFERENCE, ca.vertsplit(reference_sample))),
+             **dict(zip(["x_e", "y_e", "theta_e"], ca.vertsplit(law["tracking_error"]))),
+             **dict(zip(["e_v", "e_w"], ca.vertsplit(law["velocity_error"]))),
+             **dict(zip(["s1", "s2"], ca.vertsplit(law["surface"]))),
+             "gamma1": controller_state[gamma[0]], "gamma2": controller_state[gamma[1]],
+             **dict(zip(["tau_r", "tau_l"], ca.vertsplit(law["torque"]))),
+             **dict(zip(["volt_r", "volt_l"], ca.vertsplit(law["voltage"])))}
+    return ca.vertcat(*[parts[name] for name in names.CSV_COLUMNS])
+
+
+def _truth(t, plant_state, controller_state, reference_sample, law, gains, world) -> ca.SX:
+    """The :data:`model.names.TRUTH` entries of one sample."""
+    error = functions.tracking_error()(_pose(plant_state), reference_sample[0:len(names.POSE)])
+    true_rate = functions.plant_ode()(plant_state, law["voltage"], t, world)[0]
+    believed_rate = functions.plant_ode()(plant_state, law["voltage"], t, nominal_world(gains))[0]
+    delta = _velocity(true_rate) - _velocity(believed_rate)
+    integral = [names.CONTROLLER_STATE.index(n) for n in ("integral_v", "integral_w")]
+    parts = {**dict(zip(["x_e", "y_e", "theta_e"], ca.vertsplit(error))),
+             "delta_1": delta[0], "delta_2": delta[1],
+             "integral_v": controller_state[integral[0]],
+             "integral_w": controller_state[integral[1]], "saturated": law["saturated"]}
+    return ca.vertcat(*[parts[name] for name in names.TRUTH])
+
+
+def _continuous(kind: str) -> ca.Function:
+    """The period in continuous mode (``steps`` and ``noise`` unused)."""
+    inputs = _period_symbols()
+    plant_state, state, _, start, mid, end, t, dt, _, gains, world = inputs
+    law = dict(zip(functions.LAW_OUTPUTS, functions.control_law_function(kind)(
+        _pose(plant_state), _velocity(plant_state), start, state, gains)))
+    plant_next, state_next = functions.closed_loop_rk4(kind)(
+        plant_state, state, start, mid, end, t, dt, gains, world)
+    # The row's law evaluation is the RK4 step's first stage again: merged (cse).
+    return ca.Function(f"wmr_{kind}_period_continuous", inputs,
+                       [plant_next, state_next, _row(t, plant_state, state, start, law),
+                        _truth(t, plant_state, state, start, law, gains, world)],
+                       _PERIOD_INPUTS, _PERIOD_OUTPUTS, _MERGED)
+
+
+def _sample(kind: str) -> ca.Function:
+    """The controller sample of the sampled mode: voltage, next z, row, truth."""
+    inputs = _period_symbols()
+    plant_state, state, noise, start, _, _, t, _, _, gains, world = inputs
+    measured = plant_state + noise
+    step = dict(zip(functions.STEP_OUTPUTS, functions.controller_step(kind)(
+        _pose(measured), _velocity(measured), start, state, gains)))
+    return ca.Function(f"wmr_{kind}_period_sample", inputs,
+                       [step["voltage"], step["state_next"],
+                        _row(t, plant_state, state, start, step),
+                        _truth(t, plant_state, state, start, step, gains, world)],
+                       _PERIOD_INPUTS, ["voltage", "controller_state_next", "row", "truth"],
+                       _MERGED)
+
+
+#: The hold's accumulator: plant state, step counter j, then what every step reads.
+_HOLD = (len(names.PLANT_STATE), 1, len(names.WHEELS), 1, 1, len(names.PLANT_PARAMETERS))
+
+
+def _hold_blocks() -> list[ca.Function]:
+    """Per bit b: ``hold_b(bit, accumulator) -> accumulator``, 2^b RK4 steps or none."""
+    accumulator = ca.SX.sym("hold", sum(_HOLD))
+    plant_state, counter, voltage, t, dt, world = ca.vertsplit(
+        accumulator, [0, *[sum(_HOLD[:i + 1]) for i in range(len(_HOLD))]])
+    following = functions.plant_rk4()(plant_state, voltage, t + counter * dt, dt, world)
+    body = ca.Function("wmr_hold_step", [accumulator],
+                       [ca.vertcat(following, counter + 1, voltage, t, dt, world)])
+    skip = ca.Function("wmr_hold_skip", [accumulator], [accumulator])
+    blocks = [body]
+    for b in range(1, HOLD_BITS):
+        half = ca.MX.sym("hold", sum(_HOLD))
+        blocks.append(ca.Function(f"wmr_hold_steps_{2**b}", [half],
+                                  [blocks[-1](blocks[-1](half))]))
+    return [ca.Function.conditional(f"wmr_hold_{b}", [skip], block)
+            for b, block in enumerate(blocks)]
+
+
+def period(kind: str) -> ca.Function:
+    """``wmr_<kind>_period``: one control period of the closed loop (module docstring)."""
+    inputs = [ca.MX.sym(name, symbol.sparsity())
+              for name, symbol in zip(_PERIOD_INPUTS, _period_symbols())]
+    plant_state, state, noise, start, mid, end, t, dt, steps, gains, world = inputs
+    voltage, state_next, row, truth = _sample(kind)(*inputs)
+    accumulator = ca.vertcat(plant_state, 0, voltage, t, dt, world)
+    for b, block in enumerate(_hold_blocks()):
+        accumulator = block(ca.fmod(ca.floor(steps / 2**b), 2), accumulator)
+    sampled = ca.Function(f"wmr_{kind}_period_sampled", inputs,
+                          [accumulator[0:len(names.PLANT_STATE)], state_next, row, truth],
+                          _PERIOD_INPUTS, _PERIOD_OUTPUTS)
+    mode = ca.Function.conditional(f"wmr_{kind}_period_mode", [_continuous(kind)], sampled)
+    outputs = mode(steps > 0, *inputs)
+    return ca.Function(f"wmr_{kind}_period", inputs, outputs, _PERIOD_INPUTS, _PERIOD_OUTPUTS)
+
+
+def lyapunov() -> ca.Function:
+    """``wmr_lyapunov``: V1 (34), V2 (35) and V of one point (module docstring)."""
+    error = vector("tracking_error", names.TRACKING_ERROR)
+    surface, gamma = vector("surface", names.WHEELS), vector("gamma", names.WHEELS)
+    gamma_star = vector("gamma_star", names.WHEELS)
+    gains = vector("controller_parameters", names.CONTROLLER_PARAMETERS)
+    adaptive = ca.SX.sym("adaptive")
+    known = unpack(gains, names.CONTROLLER_PARAMETERS)
+    v1 = 0.5 * (error[0] * error[0] + error[1] * error[1]) + (1 - ca.cos(error[2])) / known["k2"]
+    reaching = 0.5 * (surface[0] * surface[0] + surface[1] * surface[1])
+    mismatch = gamma - gamma_star
+    estimate = (mismatch[0] * mismatch[0] / (2 * known["rho_1"])
+                + mismatch[1] * mismatch[1] / (2 * known["rho_2"]))
+    v2 = ca.if_else(adaptive != 0, reaching + estimate, reaching)
+    v = ca.if_else(adaptive != 0, (v1 + reaching) + estimate, v1 + reaching)
+    return ca.Function("wmr_lyapunov", [error, surface, gamma, gamma_star, gains, adaptive],
+                       [v1, v2, v], ["tracking_error", "surface", "gamma", "gamma_star",
+                                     "controller_parameters", "adaptive"], ["v1", "v2", "v"])
+
+
+def _accumulator_start() -> dict[str, float]:
+    start = {name: 0.0 for name in names.METRICS_ACCUMULATOR}
+    start.update(max_gamma=-ca.inf, max_lyapunov=-ca.inf, finite=1.0)
+    return start
+
+
+def metrics_start() -> ca.Function:
+    """``wmr_metrics_start() -> accumulator``: the accumulator before the first row."""
+    start = _accumulator_start()
+    return ca.Function("wmr_metrics_start", [],
+                       [ca.vertcat(*[start[n] for n in names.METRICS_ACCUMULATOR])],
+                       [], ["accumulator"])
+
+
+def _finite(value):
+    return ca.fabs(value) < ca.inf
+
+
+def _wrapped_error(truth):
+    """True x_e, y_e and theta_e wrapped to (-pi, pi] by atan2."""
+    entry = unpack(truth, names.TRUTH)
+    return ca.vertcat(entry["x_e"], entry["y_e"],
+                      ca.atan2(ca.sin(entry["theta_e"]), ca.cos(entry["theta_e"])))
+
+
+def metrics_update() -> ca.Function:
+    """``wmr_metrics_update``: one row into the accumulator (module docstring).
+
+    The tracking metrics of eq. (51) use the true error (for a run without
+    noise, the row's own), theta_e wrapped to (-pi, pi]; ``window_start`` [s]
+    opens the final window of the convergence test (``final_position_error``,
+    ``final_heading_error``: maxima over rows with t >= window_start).
+    """
+    accumulator = vector("accumulator", names.METRICS_ACCUMULATOR)
+    row, truth = vector("row", names.CSV_COLUMNS), vector("truth", names.TRUTH)
+    window_start, adaptive = ca.SX.sym("window_start"), ca.SX.sym("adaptive")
+    gains = vector("controller_parameters", names.CONTROLLER_PARAMETERS)
+    a, r, true = (unpack(accumulator, names.METRICS_ACCUMULATOR),
+                  unpack(row, names.CSV_COLUMNS), unpack(truth, names.TRUTH))
+    error = _wrapped_error(truth)
+    x_e, y_e, theta_e = ca.vertsplit(error)
+    norm = ca.sqrt(x_e * x_e + y_e * y_e + theta_e * theta_e)
+    position = ca.sqrt(x_e * x_e + y_e * y_e)
+    surface, gamma = ca.vertcat(r["s1"], r["s2"]), ca.vertcat(r["gamma1"], r["gamma2"])
+    base = lyapunov()(error, surface, gamma, ca.DM.zeros(2), gains, 0)[2]
+    later = a["samples"] > 0
+    wheels = [("torque_variation", "tau_r", "tau_l"), ("voltage_variation", "volt_r", "volt_l")]
+    new = dict(a)
+    for total, right, left in wheels:
+        change = (ca.fabs(r[right] - a[f"previous_{right}"])
+                  + ca.fabs(r[left] - a[f"previous_{left}"]))
+        new[total] = ca.if_else(later, a[total] + change, a[total])
+        new[f"previous_{right}"], new[f"previous_{left}"] = r[right], r[left]
+    inside = r["t"] >= window_start
+    new.update(
+        samples=a["samples"] + 1, first_t=ca.if_else(later, a["first_t"], r["t"]), last_t=r["t"],
+        sum_abs_x_e=a["sum_abs_x_e"] + ca.fabs(x_e), sum_abs_y_e=a["sum_abs_y_e"] + ca.fabs(y_e),
+        sum_abs_theta_e=a["sum_abs_theta_e"] + ca.fabs(theta_e),
+        sum_error_norm=a["sum_error_norm"] + norm,
+        sum_speed_error=a["sum_speed_error"] + ca.fabs(r["v_r"] - r["v"]),
+        final_error=norm,
+        final_position_error=ca.if_else(inside, ca.fmax(a["final_position_error"], position),
+                                        a["final_position_error"]),
+        final_heading_error=ca.if_else(inside, ca.fmax(a["final_heading_error"],
+                                                       ca.fabs(theta_e)),
+                                       a["final_heading_error"]),
+        gamma_star_1=ca.fmax(a["gamma_star_1"], ca.fabs(true["delta_1"])),
+        gamma_star_2=ca.fmax(a["gamma_star_2"], ca.fabs(true["delta_2"])),
+        max_gamma=ca.fmax(a["max_gamma"], ca.fmax(r["gamma1"], r["gamma2"])),
+        max_integral=ca.fmax(a["max_integral"], ca.fmax(ca.fabs(true["integral_v"]),
+                                                        ca.fabs(true["integral_w"]))),
+        saturated_samples=a["saturated_samples"] + ca.if_else(true["saturated"] > 0, 1, 0))
+    checked = [norm, base, r["volt_r"], r["volt_l"], new["gamma_star_1"], new["gamma_star_2"],
+               true["integral_v"], true["integral_w"], r["gamma1"], r["gamma2"]]
+    finite = a["finite"]
+    for value in checked:
+        finite = ca.if_else(_finite(value), finite, 0)
+    new["finite"] = finite
+    sample = {"x_e": x_e, "y_e": y_e, "theta_e": theta_e, "s1": r["s1"], "s2": r["s2"],
+              "gamma1": r["gamma1"], "gamma2": r["gamma2"]}
+    return ca.Function("wmr_metrics_update",
+                       [accumulator, row, truth, window_start, gains, adaptive],
+                       [ca.vertcat(*[new[n] for n in names.METRICS_ACCUMULATOR]),
+                        ca.vertcat(*[sample[n] for n in names.LYAPUNOV_SAMPLE])],
+                       ["accumulator", "row", "truth", "window_start", "controller_parameters",
+                        "adaptive"], ["accumulator_next", "lyapunov_sample"], _MERGED)
+
+
+def metrics_lyapunov() -> ca.Function:
+    """``wmr_metrics_lyapunov``: the second pass, max V with the run's Gamma*."""
+    accumulator = vector("accumulator", names.METRICS_ACCUMULATOR)
+    sample = vector("lyapunov_sample", names.LYAPUNOV_SAMPLE)
+    gains = vector("controller_parameters", names.CONTROLLER_PARAMETERS)
+    adaptive = ca.SX.sym("adaptive")
+    a, s = unpack(accumulator, names.METRICS_ACCUMULATOR), unpack(sample, names.LYAPUNOV_SAMPLE)
+    value = lyapunov()(ca.vertcat(s["x_e"], s["y_e"], s["theta_e"]),
+                       ca.vertcat(s["s1"], s["s2"]), ca.vertcat(s["gamma1"], s["gamma2"]),
+                       ca.vertcat(a["gamma_star_1"], a["gamma_star_2"]), gains, adaptive)[2]
+    new = dict(a, max_lyapunov=ca.fmax(a["max_lyapunov"], value))
+    return ca.Function("wmr_metrics_lyapunov", [accumulator, sample, gains, adaptive],
+                       [ca.vertcat(*[new[n] for n in names.METRICS_ACCUMULATOR])],
+                       ["accumulator", "lyapunov_sample", "controller_parameters", "adaptive"],
+                       ["accumulator_next"])
+
+
+def metrics_final() -> ca.Function:
+    """``wmr_metrics_final(accumulator) -> metrics``, :data:`model.names.METRICS`.
+
+    Means over the N rows; torque and voltage total variation per second of
+    run [N m/s, V/s] (the run's duration, or 1 s for a single row); the
+    paper's "chatter" is mean |v_r - v| [m/s].
+    """
+    accumulator = vector("accumulator", names.METRICS_ACCUMULATOR)
+    a = unpack(accumulator, names.METRICS_ACCUMULATOR)
+    count = a["samples"]
+    duration = ca.if_else(count > 1, a["last_t"] - a["first_t"], 1)
+    values = {"x_e": a["sum_abs_x_e"] / count, "y_e": a["sum_abs_y_e"] / count,
+              "theta_e": a["sum_abs_theta_e"] / count, "mse": a["sum_error_norm"] / count,
+              "chatter": a["sum_speed_error"] / count,
+              "torque_variation": a["torque_variation"] / duration,
+              "voltage_variation": a["voltage_variation"] / duration,
+              "saturated_fraction": a["saturated_samples"] / count}
+    for name in names.METRICS:
+        if name not in values:
+            values[name] = a[name]
+    return ca.Function("wmr_metrics_final", [accumulator],
+                       [ca.vertcat(*[values[n] for n in names.METRICS])],
+                       ["accumulator"], ["metrics"])
+
+
+def build_all() -> list[ca.Function]:
+    """Every Function of the closed loop (exported by :func:`model.functions.build_all`)."""
+    return [*[period(kind) for kind in controller.CONTROLLERS], lyapunov(), metrics_start(),
+            metrics_update(), metrics_lyapunov(), metrics_final()]

@@ -1,0 +1,53 @@
+/* One closed-loop run over the generated period and metrics Functions.
+ *
+ * The loop itself is model/closed_loop.py (wmr_<kind>_period, wmr_metrics_*);
+ * this driver only samples the generated reference, draws the sensor noise,
+ * hands the state from one period to the next and keeps the metrics
+ * accumulator.  Rows are produced in chunks of any size (run_rows), so a
+ * caller can stream them; with stop_at_non_finite set a run ends at the first
+ * row whose metrics sample is not finite. */
+#ifndef WMR_SIM_RUN_H
+#define WMR_SIM_RUN_H
+
+#include <stdint.h>
+
+#include "wmr_dimensions.h"
+
+typedef int (*casadi_entry)(const double **arg, double **res, int *iw, double *w, int mem);
+
+/* Work memory of the largest Function the run calls (checked in run.c). */
+#define RUN_WORK 1400
+#define RUN_POINTERS 64
+
+typedef struct {
+    /* Set by the caller before run_start. */
+    int adaptive;              /* 1 = ASMC, 0 = SMC */
+    int trajectory;            /* 0 = line, 1 = eight */
+    long steps;                /* plant steps per sample; 0 = continuous mode */
+    long samples;              /* rows of the run */
+    double dt;                 /* plant step [s] */
+    double window_start;       /* final window of the convergence test opens here [s] */
+    double controller_parameters[WMR_NP_CONTROLLER];
+    double plant_parameters[WMR_NP_PLANT];
+    double plant[WMR_NX_PLANT];
+    double state[WMR_NZ];
+    double noise_std[WMR_NX_PLANT];
+    uint64_t random_state;
+    int stop_at_non_finite;
+    double *lyapunov;          /* samples x WMR_NLYAPUNOV_SAMPLE, or NULL: no max_lyapunov */
+    /* Kept by the run. */
+    long k;                    /* rows produced so far */
+    int stopped;               /* a non-finite row ended the run */
+    double heading_previous, heading_offset;
+    double accumulator[WMR_NMETRICS_ACCUMULATOR];
+} run_t;
+
+/* Check the inputs and reset the counters; 0 on success, else a message. */
+const char *run_start(run_t *run);
+/* Up to count rows into rows (count x WMR_NCSV) and their truth (count x
+ * WMR_NTRUTH), either may be NULL; returns how many. */
+long run_rows(run_t *run, double *rows, double *truths, long count);
+/* The metrics (WMR_NMETRICS, WMR_METRIC_* order) after the last row. */
+void run_metrics(run_t *run, double *metrics);
+
+#endif /* WMR_SIM_RUN_H */
