@@ -211,11 +211,12 @@ def lyapunov() -> ca.Function:
     gains = vector("controller_parameters", names.CONTROLLER_PARAMETERS)
     adaptive = ca.SX.sym("adaptive")
     known = unpack(gains, names.CONTROLLER_PARAMETERS)
-    v1 = 0.5 * (error[0] * error[0] + error[1] * error[1]) + (1 - ca.cos(error[2])) / known["k2"]
-    reaching = 0.5 * (surface[0] * surface[0] + surface[1] * surface[1])
-    mismatch = gamma - gamma_star
-    estimate = (mismatch[0] * mismatch[0] / (2 * known["rho_1"])
-                + mismatch[1] * mismatch[1] / (2 * known["rho_2"]))
+    # Squares, halvings and 1/rho as the paper writes (34)-(35); halving is exact,
+    # so these are also the bits of 0.5 (x_e x_e + y_e y_e) and g^2 / (2 rho).
+    v1 = (error[0]**2 + error[1]**2) / 2 + (1 - ca.cos(error[2])) / known["k2"]
+    reaching = ca.dot(surface, surface) / 2
+    rho = ca.vertcat(known["rho_1"], known["rho_2"])
+    estimate = ca.sum1((gamma - gamma_star)**2 / rho) / 2
     v2 = ca.if_else(adaptive != 0, reaching + estimate, reaching)
     v = ca.if_else(adaptive != 0, (v1 + reaching) + estimate, v1 + reaching)
     return ca.Function("wmr_lyapunov", [error, surface, gamma, gamma_star, gains, adaptive],

@@ -5,9 +5,10 @@ Nothing here is typed from the paper's derivation: a derivative is
 along the closed-loop vector field F(X) built from the model's own pieces
 (:func:`model.controller.control_law`, :func:`model.plant.plant_rate`,
 :func:`model.robot.kinematics`, :func:`model.tracking.tracking_error`).  The
-only hand-written expressions are the candidates V1 (34) and V2 (35)
-themselves and the right-hand side that (36) claims, which are what is being
-checked.
+candidates V1 (34) and V2 (35) are the model's ``wmr_lyapunov``
+(:func:`model.closed_loop.lyapunov`, which the campaign's max V also uses);
+the only hand-written expression is the right-hand side that (36) claims,
+which is what is being checked.
 
 The check searches a box of *box coordinates* xi (tracking error, velocity
 error, surface, Gamma_hat, reference velocities and accelerations, lumped
@@ -20,7 +21,7 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from wmr_asmc.model import controller, names, plant, robot, tracking
+from wmr_asmc.model import closed_loop, controller, names, plant, robot, tracking
 from wmr_asmc.model.parameters import Config
 from wmr_asmc.model.symbols import unpack
 
@@ -37,16 +38,19 @@ JOINT_STATE = (names.PLANT_STATE + ["x_r", "y_r", "theta_r", "v_r", "w_r"]
                + names.CONTROLLER_STATE)
 
 
-def candidate_v1(pose, reference_pose, k2):
+def _candidates(error, surface, gamma, gamma_star, parameters):
+    return closed_loop.lyapunov()(error, surface, gamma, gamma_star, parameters, 1)
+
+
+def candidate_v1(pose, reference_pose, parameters):
     """V1 = (x_e^2 + y_e^2)/2 + (1 - cos theta_e)/k2, eq. (34), with q_e from (5)."""
     error = tracking.tracking_error(pose, reference_pose)
-    return (error[0]**2 + error[1]**2) / 2 + (1 - ca.cos(error[2])) / k2
+    return _candidates(error, ca.SX.zeros(2), ca.SX.zeros(2), ca.SX.zeros(2), parameters)[0]
 
 
-def candidate_v2(surface, gamma, gamma_star, rho):
+def candidate_v2(surface, gamma, gamma_star, parameters):
     """V2 = s's/2 + sum_i (Gamma_hat_i - Gamma*_i)^2 / (2 rho_i), eq. (35)."""
-    mismatch = gamma - gamma_star
-    return ca.dot(surface, surface) / 2 + ca.sum1(mismatch**2 / rho) / 2
+    return _candidates(ca.SX.zeros(3), surface, gamma, gamma_star, parameters)[1]
 
 
 def joint_state(xi: dict, gains: dict, integral_free: bool = True) -> ca.SX:
@@ -145,10 +149,9 @@ def build(config: Config, kind: str, mass_scale: float = 1.0, inertia_scale: flo
     field = ca.vertcat(plant_rate[0:3], plant_rate[3:5] + delta,
                        robot.kinematics(reference_pose[2], reference_velocity),
                        reference_acceleration, law["state_rate"])
-    rho = ca.vertcat(gains["rho_1"], gains["rho_2"])
     return Model(
         xi=xi_symbol, gamma_star=gamma_star, state=state, field=field,
         point=joint_state(xi, gains, integral_free),
-        v1=candidate_v1(pose, reference_pose, gains["k2"]),
-        v2=candidate_v2(law["surface"], controller_state[2:4], gamma_star, rho),
+        v1=candidate_v1(pose, reference_pose, ca.SX(parameters)),
+        v2=candidate_v2(law["surface"], controller_state[2:4], gamma_star, ca.SX(parameters)),
         surface=law["surface"])

@@ -252,8 +252,8 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a16=(a16<a02);
   a03=casadi_fabs(a03);
   a03=(a03<a02);
-  a17=5.0000000000000000e-01f;
-  a10=(a17*a10);
+  a17=2.f;
+  a10=(a10/a17);
   a18=cosf(a09);
   a01=(a01-a18);
   a18=arg[4][10];
@@ -264,8 +264,8 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a19=arg[1][17];
   a20=casadi_sq(a19);
   a18=(a18+a20);
-  a17=(a17*a18);
-  a10=(a10+a17);
+  a18=(a18/a17);
+  a10=(a10+a18);
   a10=casadi_fabs(a10);
   a10=(a10<a02);
   a11=(a11<a02);
