@@ -1,0 +1,94 @@
+"""The numbers every verb gave before the closed loop became model Functions.
+
+tests/data/before/ was recorded with the hand-written loops (its README.md
+and record.sh say how); here the same commands run on the generated period
+and metrics Functions.  What must hold, and why where it is not the bits:
+
+* simulate CSVs (line, eight, payload, eight-realistic, both controllers):
+  bit-identical (sha256 of the file);
+* the 40-run sweep's runs.csv: bit-identical (the same bytes);
+* ``check --json``: identical verdicts and values;
+* the metrics of simulate and Table 1: within 1e-12 relative (+1e-15
+  absolute).  They were numpy means (pairwise summation) of theta_e wrapped
+  by mod(theta_e + pi, 2 pi) - pi; they are now the running sums of
+  wmr_metrics_update, which the C simulator, the campaign and the firmware
+  share, over theta_e wrapped by atan2(sin, cos).  The mod form carries an
+  absolute error of up to ulp(pi) = 4.4e-16, which dominates for the small
+  final errors (7.3e-13 relative on the eight's final error, 1e-4 rad); the
+  sums differ by a few ulps over 60,001 terms.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import io
+import json
+from pathlib import Path
+
+import pytest
+
+from wmr_asmc.cli import main
+from wmr_asmc.model import config as configuration
+from wmr_asmc.model import names
+from wmr_asmc.sim import metrics, table1
+from wmr_asmc.sim.simulate import simulate
+from wmr_asmc.util import files
+
+BEFORE = Path(__file__).parent / "data" / "before"
+RELATIVE, ABSOLUTE = 1e-12, 1e-15
+SIMULATED = json.loads((BEFORE / "simulate.json").read_text())
+
+
+def _close(value: float, recorded: float) -> bool:
+    return abs(value - recorded) <= RELATIVE * abs(recorded) + ABSOLUTE
+
+
+@pytest.mark.parametrize("case", sorted(SIMULATED))
+def test_same_numbers_simulate_csv_and_metrics(case, tmp_path):
+    scenario, controller = case.split("/")
+    recorded = SIMULATED[case]
+    run = simulate(configuration.scenario(scenario, controller))
+    path = tmp_path / "run.csv"
+    files.write_csv(path, names.CSV_COLUMNS, run.data)
+    raw = path.read_bytes()
+    lines = raw.decode().splitlines()
+    assert lines[0].split(",") == recorded["columns"]
+    assert len(lines) - 1 == recorded["rows"]
+    for index, text in recorded["sampled_rows"].items():
+        assert lines[1 + int(index)] == text, f"{case}: row {index}"
+    assert hashlib.sha256(raw).hexdigest() == recorded["sha256"]
+    values = metrics.tracking_metrics(run.table)
+    assert set(values) == set(recorded["metrics"])
+    for name, number in recorded["metrics"].items():
+        assert _close(values[name], number), f"{case}: {name} {values[name]!r} vs {number!r}"
+
+
+@pytest.mark.parametrize("preset", ["paper", "realistic"])
+def test_same_numbers_table1(preset):
+    # What `table1 --out` writes to table1.json, without its figures.
+    runs = table1.reproduce(preset)
+    want = json.loads((BEFORE / f"table1_{preset}.json").read_text())
+    assert [(row["trajectory"], row["controller"]) for row in want] == list(runs)
+    for row in want:
+        case = (row["trajectory"], row["controller"])
+        assert row["paper"] == table1.PAPER_TABLE1[case]
+        values = metrics.tracking_metrics(runs[case].table)
+        assert set(values) == set(row["metrics"])
+        for name, number in row["metrics"].items():
+            assert _close(values[name], number), (case, name, values[name], number)
+
+
+def test_same_numbers_sweep_runs_csv(tmp_path):
+    config = Path(__file__).parent.parent / "bench" / "sweep_eight.toml"
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        assert main(["sweep", "--config", str(config), "--runs", "40", "--seed", "7",
+                     "--out", str(tmp_path), "--quiet"]) == 0
+    assert (tmp_path / "runs.csv").read_bytes() == (BEFORE / "sweep40_runs.csv").read_bytes()
+
+
+def test_same_numbers_check_json():
+    output = io.StringIO()
+    with contextlib.redirect_stdout(output):
+        main(["check", "--json"])
+    assert json.loads(output.getvalue()) == json.loads((BEFORE / "check.json").read_text())
