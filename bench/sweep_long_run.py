@@ -39,8 +39,7 @@ def main() -> int:
             for minutes in (30, 60):
                 scenario = cfg.with_values(scenario={"controller": kind,
                                                      "duration": minutes * 60.0})
-                lines.append(c_runner.input_line(scenario, backend._nominal_world(scenario),
-                                                 NOISE, 7))
+                lines.append(c_runner.input_line(scenario, NOISE, 7))
                 jobs.append((law, kind, minutes))
     start = time.perf_counter()
     results = c_runner.run_scores(lines, backend.FINAL_WINDOW)

@@ -45,7 +45,7 @@ from wmr_asmc.sim import c_simulator, metrics, simulate
 
 from .sampling import RunSample, apply
 
-__all__ = ["run_one", "series", "python_series", "c_series", "run_many", "BACKENDS", "check",
+__all__ = ["run_one", "series", "python_series", "c_series", "c_run", "scores_of", "run_many", "BACKENDS", "check",
            "METRIC_COLUMNS", "SERIES_COLUMNS", "BACKEND", "CONVERGED_POSITION",
            "CONVERGED_HEADING", "FINAL_WINDOW", "noise_std"]
 
@@ -122,8 +122,8 @@ def python_series(config: Config, sample: RunSample, controller: str) -> np.ndar
     return _series(rows, truth)
 
 
-def c_series(config: Config, sample: RunSample, controller: str) -> np.ndarray:
-    """Per-sample rows (:data:`SERIES_COLUMNS`) of one run by the C simulator."""
+def c_run(config: Config, sample: RunSample, controller: str):
+    """``(scenario, rows, truth)`` of one run by the C simulator's single-run mode."""
     scenario = apply(config, sample, controller)
     executable = c_simulator.build()
     with tempfile.TemporaryDirectory(prefix="wmr_sweep_") as name:
@@ -139,6 +139,12 @@ def c_series(config: Config, sample: RunSample, controller: str) -> np.ndarray:
         rows = np.fromfile(folder / "table.bin", dtype=np.float64).reshape(
             -1, len(names.CSV_COLUMNS))
         truth = np.fromfile(folder / "truth.bin", dtype=np.float64).reshape(-1, len(names.TRUTH))
+    return scenario, rows, truth
+
+
+def c_series(config: Config, sample: RunSample, controller: str) -> np.ndarray:
+    """Per-sample rows (:data:`SERIES_COLUMNS`) of one run by the C simulator."""
+    _, rows, truth = c_run(config, sample, controller)
     return _series(rows, truth)
 
 
@@ -160,14 +166,16 @@ def _c_scores(config: Config, jobs: list[tuple[RunSample, str]]) -> list[dict[st
     return [_scores(result) for result in c_runner.run_scores(lines, FINAL_WINDOW)]
 
 
+def scores_of(scenario: Config, rows: np.ndarray, truth: np.ndarray) -> dict[str, float]:
+    """runs.csv numbers of one run's rows and truth (the model's metrics Functions)."""
+    values = metrics.run_metrics(rows, truth, scenario.controller_vector(),
+                                 scenario.scenario.controller == "asmc",
+                                 _window_start(scenario, len(rows)))
+    return _scores(values if values["finite"] == 1.0 else None)
+
+
 def _python_scores(config: Config, jobs: list[tuple[RunSample, str]]) -> list[dict[str, float]]:
-    results = []
-    for sample, controller in jobs:
-        scenario, rows, truth = _python_run(config, sample, controller)
-        values = metrics.run_metrics(rows, truth, scenario.controller_vector(),
-                                     controller == "asmc", _window_start(scenario, len(rows)))
-        results.append(_scores(values if values["finite"] == 1.0 else None))
-    return results
+    return [scores_of(*_python_run(config, sample, controller)) for sample, controller in jobs]
 
 
 #: Simulators a campaign can run on, by the name ``--backend`` takes:

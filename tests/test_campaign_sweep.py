@@ -156,7 +156,7 @@ def test_campaign_lyapunov_and_uncertainty_from_an_independent_formula():
     sample = sampling.draw(nominal, 0, sampling.run_seeds(4, 1)[0])
     data = backend.python_series(nominal, sample, "asmc")
     table = {name: data[:, i] for i, name in enumerate(backend.SERIES_COLUMNS)}
-    scores = backend.series_metrics(nominal, "asmc", data)
+    scores = backend.run_one(nominal, sample, "asmc", "python")
     k2, rho = nominal.kinematic.k2, nominal.adaptive.rho
     # delta = (E_true - E_nominal) tau_applied + tau_d; tau_applied from the motor model.
     robot, motor = nominal.robot, nominal.motor
@@ -216,16 +216,17 @@ def test_campaign_c_backend_noise_is_seeded():
     assert first[0, column("tau_r")] != silent[0, column("tau_r")]
 
 
-def test_campaign_batch_c_simulator_equals_thin_simulator_table():
-    """campaign_sim.c (streamed numbers) against the thin C simulator's table
-    post-processed in Python, with sensor noise: the same loop and generator."""
+def test_campaign_batch_c_simulator_equals_metrics_of_its_single_runs():
+    """The batch mode's numbers (generated metrics in C, streamed) against the
+    model's metrics Functions evaluated by CasADi on the single-run mode's rows
+    and truth, with sensor noise: the same loop, generator and metrics."""
     nominal = configuration.scenario("eight", preset="realistic").with_values(
         scenario={"duration": 5.0})
     jobs = [(sampling.draw(nominal, i, seed), kind)
             for i, seed in enumerate(sampling.run_seeds(21, 3)) for kind in ("smc", "asmc")]
     fast = backend.run_many(nominal, jobs, "c")
-    table = backend.run_many(nominal, jobs, "c-table")
-    for (sample, kind), mine, theirs in zip(jobs, fast, table):
+    for (sample, kind), mine in zip(jobs, fast):
         assert sample.position_noise > 0
+        theirs = backend.scores_of(*backend.c_run(nominal, sample, kind))
         for name in backend.METRIC_COLUMNS:
-            assert mine[name] == pytest.approx(theirs[name], rel=1e-9, abs=1e-12), (kind, name)
+            assert mine[name] == theirs[name] or (np.isnan(mine[name]) and np.isnan(theirs[name])), (kind, name)

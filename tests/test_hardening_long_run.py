@@ -1,7 +1,7 @@
 """One simulated hour at 1 kHz, saturation on, persistent disturbance, +50 % m
 and I, sensor noise: Gamma_hat and the integral stay bounded, nothing goes NaN.
 
-Runs the full hour on the generated C (campaign/c/campaign_sim.c, ~2 s per
+Runs the full hour on the generated C (the C simulator's batch mode, ~2 s per
 simulated hour); bench/sweep_long_run.py prints the same numbers as a table.
 """
 
@@ -26,7 +26,7 @@ def harsh(**sections):
 
 
 def run(configs):
-    lines = [c_runner.input_line(c, backend._nominal_world(c), NOISE, 7) for c in configs]
+    lines = [c_runner.input_line(c, NOISE, 7) for c in configs]
     return c_runner.run_scores(lines, backend.FINAL_WINDOW)
 
 
