@@ -112,10 +112,11 @@ $(BUILD)/pil_replay.elf: $(PIL_OBJ) $(CORE_OBJ) mcu.ld
 
 $(BUILD)/control_task.o: CFLAGS += -I$(GEN_DIR)
 $(BUILD)/pil/%.o: CFLAGS += -I.
-CLOSED_OBJ := $(BUILD)/pil/closed_loop_main.o $(BUILD)/pil/plant_world.o $(BUILD)/control_task.o \
-              $(BUILD)/gen/wmr_asmc_controller.o $(BUILD)/gen/wmr_controller.o \
-              $(BUILD)/gen/wmr_asmc_step.o $(BUILD)/gen/wmr_plant_rk4.o \
-              $(BUILD)/gen/wmr_reference_eight.o $(BUILD)/gen/wmr_reference_line.o
+# The closed loop is the generated period; the metrics are generated too.
+CLOSED_GEN := wmr_asmc_period wmr_metrics_start wmr_metrics_update wmr_metrics_final \
+              wmr_reference_eight wmr_reference_line
+CLOSED_OBJ := $(BUILD)/pil/closed_loop_main.o $(BUILD)/pil/plant_world.o \
+              $(CLOSED_GEN:%=$(BUILD)/gen/%.o)
 $(BUILD)/pil_closed_loop.elf: $(CLOSED_OBJ) $(CORE_OBJ) mcu.ld
 	$(CC) $(LDFLAGS) -Wl,-Map=$(BUILD)/pil_closed_loop.map -o $@ $(filter %.o,$^) $(LDLIBS)
 
@@ -126,10 +127,8 @@ pil: $(PIL_ELFS)
 check-double-pil: $(PIL_ELFS)
 	@for elf in $^; do NM=$(NM) ./check_no_double.sh $$elf || exit 1; done
 
-# The same control task, plant world and generated float C on x86 (hal_host.c).
-HOST_CLOSED_SRC := pil/closed_loop_main.c pil/plant_world.c control_task.c hal_host.c \
-                   hostio_stdio.c print.c \
-                   $(addprefix $(GEN_DIR)/,wmr_asmc_controller.c wmr_controller.c wmr_asmc_step.c \
-                     wmr_plant_rk4.c wmr_reference_eight.c wmr_reference_line.c)
+# The same closed loop and generated float C on x86 (hal_host.c).
+HOST_CLOSED_SRC := pil/closed_loop_main.c pil/plant_world.c hal_host.c \
+                   hostio_stdio.c print.c $(CLOSED_GEN:%=$(GEN_DIR)/%.c)
 $(BUILD)/host/pil_closed_loop: $(HOST_CLOSED_SRC) | $(BUILD)/demo
 	$(HOSTCC) $(HOSTCFLAGS) -I$(GEN_DIR) -I$(GEN_DIR)/.. -Ipil -o $@ $(HOST_CLOSED_SRC) -lm

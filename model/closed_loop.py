@@ -28,15 +28,16 @@ The reference is an input, so one generated Function serves every trajectory.
 The variable number of plant steps per sample.  CasADi Functions have no
 run-time loop count, and the count must stay an input (one generated period
 serves every control rate).  The hold writes ``steps`` in binary: for each bit
-b (:data:`HOLD_BITS` of them) a ``Function.conditional`` (a Switch, of which
-generated C evaluates only the taken branch) either passes the state through
-or runs a block of 2^b RK4 steps (the block of 2^(b-1) called twice).  The bits are taken from the lowest, so
+b a ``Function.conditional`` (a Switch, of which generated C evaluates only
+the taken branch) either passes the state through or runs a block of 2^b RK4
+steps (the block of 2^(b-1) called twice), and a Switch ends the chain once
+no bit is left (so 1 kHz at dt = 1 ms costs one level, not
+:data:`HOLD_BITS`).  The bits are taken from the lowest, so
 the steps still run in order j = 0, 1, 2, ... with the step counter j carried
 in the hold's accumulator and the time t + j dt formed exactly as a fixed loop
 forms it: the numbers are the bits of a plain loop over ``wmr_plant_rk4``.
 Each block is a small C function calling the one below it twice, so code size
-and work memory grow with the number of bits only, and a sample at 1 kHz with dt = 1 ms pays one Switch per bit beyond its
-one RK4 step.  (A separate hold Function with the loop in every runner would
+and work memory grow with the number of bits only.  (A separate hold Function with the loop in every runner would
 put a piece of the loop back into each of them; unrolling a maximum count with
 masks would pay the maximum on every sample.)
 
@@ -168,22 +169,37 @@ def _sample(kind: str) -> ca.Function:
 _HOLD = (len(names.PLANT_STATE), 1, len(names.WHEELS), 1, 1, len(names.PLANT_PARAMETERS))
 
 
-def _hold_blocks() -> list[ca.Function]:
-    """Per bit b: ``hold_b(bit, accumulator) -> accumulator``, 2^b RK4 steps or none."""
+def _hold() -> ca.Function:
+    """``hold(remaining, accumulator) -> accumulator``: ``remaining`` RK4 steps, in order.
+
+    Level b takes the lowest bit of ``remaining`` (2^b steps when set, by the
+    block of 2^(b-1) steps called twice) and hands the rest, halved, to level
+    b + 1; a level with nothing left ends the chain (a Switch), so a sample
+    pays for the bits its step count has, not for :data:`HOLD_BITS`.
+    """
     accumulator = ca.SX.sym("hold", sum(_HOLD))
     plant_state, counter, voltage, t, dt, world = ca.vertsplit(
         accumulator, [0, *[sum(_HOLD[:i + 1]) for i in range(len(_HOLD))]])
     following = functions.plant_rk4()(plant_state, voltage, t + counter * dt, dt, world)
     body = ca.Function("wmr_hold_step", [accumulator],
                        [ca.vertcat(following, counter + 1, voltage, t, dt, world)])
-    skip = ca.Function("wmr_hold_skip", [accumulator], [accumulator])
     blocks = [body]
     for b in range(1, HOLD_BITS):
         half = ca.MX.sym("hold", sum(_HOLD))
         blocks.append(ca.Function(f"wmr_hold_steps_{2**b}", [half],
                                   [blocks[-1](blocks[-1](half))]))
-    return [ca.Function.conditional(f"wmr_hold_{b}", [skip], block)
-            for b, block in enumerate(blocks)]
+    remaining, state = ca.MX.sym("remaining"), ca.MX.sym("hold", sum(_HOLD))
+    done = ca.Function("wmr_hold_done", [remaining, state], [state])
+    chain = done
+    for b in reversed(range(HOLD_BITS)):
+        rest = ca.floor(remaining / 2)
+        taken = ca.Function.conditional(f"wmr_hold_bit_{b}", [ca.Function(
+            f"wmr_hold_skip_{b}", [state], [state])], blocks[b])(remaining - 2 * rest, state)
+        level = ca.Function(f"wmr_hold_level_{b}", [remaining, state], [chain(rest, taken)])
+        chain = ca.Function.conditional(f"wmr_hold_from_{b}", [done], level)
+        chain = ca.Function(f"wmr_hold_{b}", [remaining, state], [chain(remaining > 0,
+                                                                        remaining, state)])
+    return chain
 
 
 def period(kind: str) -> ca.Function:
@@ -192,9 +208,7 @@ def period(kind: str) -> ca.Function:
               for name, symbol in zip(_PERIOD_INPUTS, _period_symbols())]
     plant_state, state, noise, start, mid, end, t, dt, steps, gains, world = inputs
     voltage, state_next, row, truth = _sample(kind)(*inputs)
-    accumulator = ca.vertcat(plant_state, 0, voltage, t, dt, world)
-    for b, block in enumerate(_hold_blocks()):
-        accumulator = block(ca.fmod(ca.floor(steps / 2**b), 2), accumulator)
+    accumulator = _hold()(steps, ca.vertcat(plant_state, 0, voltage, t, dt, world))
     sampled = ca.Function(f"wmr_{kind}_period_sampled", inputs,
                           [accumulator[0:len(names.PLANT_STATE)], state_next, row, truth],
                           _PERIOD_INPUTS, _PERIOD_OUTPUTS)

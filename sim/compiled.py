@@ -2,7 +2,8 @@
 
 CasADi writes the C of the closed-loop period ``wmr_<kind>_period``
 (:mod:`model.closed_loop`); a fixed loop (below) calls it for every sample of
-a chunk and writes the rows and truth straight into numpy buffers.  CasADi's
+a chunk, sampling the reference Function compiled beside it, and writes the
+rows and truth straight into numpy buffers.  CasADi's
 own ``mapaccum`` evaluates the same period interpreted, much slower; the loop
 runs it at the speed of the C simulator.
 
@@ -31,18 +32,30 @@ from wmr_asmc.util.cache import cache_directory
 __all__ = ["Rollout", "rollout"]
 
 _LOOP = r"""
-/* The loop over samples: row k is evaluated at state k.  plant_last and
- * state_last receive the state of the last row, plant_next and state_next
- * the state after it (where a following chunk starts). */
+/* The loop over samples: row k is evaluated at state k, with the reference
+ * sampled at t_k (and t_k + dt/2, t_k + dt in continuous mode, steps = 0).
+ * plant_last and state_last receive the state of the last row, plant_next
+ * and state_next the state after it (where a following chunk starts). */
+static void reference_at(casadi_real t, casadi_real *sample)
+{
+    const casadi_real *arg[@REF_SZ_ARG@];
+    casadi_real *res[@REF_SZ_RES@];
+    casadi_int iw[@REF_SZ_IW@ + 1];
+    casadi_real w[@REF_SZ_W@ + 1];
+    arg[0] = &t;
+    res[0] = sample;
+    @REFERENCE@(arg, res, iw, w, 0);
+}
+
 int wmr_rollout(const casadi_real *plant_start, const casadi_real *state_start,
-                const casadi_real *noise, const casadi_real *start, const casadi_real *middle,
-                const casadi_real *end, const casadi_real *times, int count,
+                const casadi_real *noise, const casadi_real *times, int count,
                 const casadi_real *dt, const casadi_real *steps, const casadi_real *gains,
                 const casadi_real *world, casadi_real *rows, casadi_real *truth,
                 casadi_real *plant_last, casadi_real *state_last, casadi_real *plant_next,
                 casadi_real *state_next)
 {
     casadi_real plant[@NX@], state[@NZ@], plant_following[@NX@], state_following[@NZ@];
+    casadi_real start[@NREF@], middle[@NREF@], end[@NREF@];
     const casadi_real *arg[@SZ_ARG@];
     casadi_real *res[@SZ_RES@];
     casadi_int iw[@SZ_IW@ + 1];
@@ -50,11 +63,17 @@ int wmr_rollout(const casadi_real *plant_start, const casadi_real *state_start,
     int k, i;
     for (i = 0; i < @NX@; ++i) plant[i] = plant_start[i];
     for (i = 0; i < @NZ@; ++i) state[i] = state_start[i];
-    arg[7] = dt; arg[8] = steps; arg[9] = gains; arg[10] = world;
     for (k = 0; k < count; ++k) {
+        reference_at(times[k], start);
+        if (*steps == 0) {
+            reference_at(times[k] + *dt / 2, middle);
+            reference_at(times[k] + *dt, end);
+        } else {
+            for (i = 0; i < @NREF@; ++i) middle[i] = end[i] = start[i];
+        }
         arg[0] = plant; arg[1] = state; arg[2] = noise + (long)k * @NX@;
-        arg[3] = start + (long)k * @NREF@; arg[4] = middle + (long)k * @NREF@;
-        arg[5] = end + (long)k * @NREF@; arg[6] = times + k;
+        arg[3] = start; arg[4] = middle; arg[5] = end; arg[6] = times + k;
+        arg[7] = dt; arg[8] = steps; arg[9] = gains; arg[10] = world;
         res[0] = plant_following; res[1] = state_following;
         res[2] = rows + (long)k * @NROW@; res[3] = truth + (long)k * @NTRUTH@;
         if (@NAME@(arg, res, iw, w, 0)) return 1;
@@ -75,19 +94,19 @@ int wmr_rollout(const casadi_real *plant_start, const casadi_real *state_start,
 
 
 class Rollout:
-    """``run(plant, state, noise, start, middle, end, times, dt, steps, gains, world)
+    """``run(plant, state, noise, times, dt, steps, gains, world)
     -> (rows, truth, (plant, state) at the last row, (plant, state) after it)``."""
 
     def __init__(self, library: Path, period: ca.Function):
         self._library = ctypes.CDLL(str(library))
         self._function = self._library.wmr_rollout
         pointer = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
-        self._function.argtypes = ([pointer] * 7 + [ctypes.c_int] + [pointer] * 10)
+        self._function.argtypes = ([pointer] * 4 + [ctypes.c_int] + [pointer] * 10)
         self._function.restype = ctypes.c_int
         self.sizes = [period.numel_in(0), period.numel_in(1), period.numel_out(2),
                       period.numel_out(3)]
 
-    def run(self, plant, state, noise, start, middle, end, times, dt, steps, gains, world):
+    def run(self, plant, state, noise, times, dt, steps, gains, world):
         def array(values):
             return np.ascontiguousarray(values, dtype=np.float64)
 
@@ -98,8 +117,7 @@ class Rollout:
         last = np.empty(plant_size), np.empty(state_size)
         following = np.empty(plant_size), np.empty(state_size)
         status = self._function(
-            array(plant), array(state), array(noise), array(np.asarray(start).T),
-            array(np.asarray(middle).T), array(np.asarray(end).T), times, count,
+            array(plant), array(state), array(noise), times, count,
             np.array([dt], dtype=np.float64), np.array([steps], dtype=np.float64),
             array(gains), array(world), rows, truth, *last, *following)
         if status != 0:
@@ -107,23 +125,29 @@ class Rollout:
         return rows, truth, last, following
 
 
-def rollout(period: ca.Function) -> Rollout | None:
-    """The compiled loop over ``period`` (``wmr_<kind>_period``), or None without a compiler."""
-    if not period.name().startswith("wmr_"):
-        raise ValueError(f"period is named {period.name()!r}, must start with 'wmr_'")
+def rollout(period: ca.Function, reference: ca.Function) -> Rollout | None:
+    """The compiled loop over ``period`` (``wmr_<kind>_period``) sampling ``reference``
+    (``wmr_reference_<name>``), or None without a compiler."""
+    for function in (period, reference):
+        if not function.name().startswith("wmr_"):
+            raise ValueError(f"{function.name()!r} must start with 'wmr_' (a name of our own)")
     compiler = shutil.which(os.environ.get("CC", "cc"))
     if os.environ.get("WMR_ASMC_COMPILE", "1") == "0" or compiler is None:
         return None
     with tempfile.TemporaryDirectory() as folder:
         generator = ca.CodeGenerator("period.c", {"with_header": False})
         generator.add(period)
+        generator.add(reference)
         generator.generate(folder + "/")
         source = (Path(folder) / "period.c").read_text()
     sizes = {"@NAME@": period.name(), "@NX@": period.numel_in(0), "@NZ@": period.numel_in(1),
              "@NREF@": period.numel_in(3), "@NROW@": period.numel_out(2),
              "@NTRUTH@": period.numel_out(3),
              "@SZ_ARG@": period.sz_arg(), "@SZ_RES@": period.sz_res(),
-             "@SZ_IW@": period.sz_iw(), "@SZ_W@": period.sz_w()}
+             "@SZ_IW@": period.sz_iw(), "@SZ_W@": period.sz_w(),
+             "@REFERENCE@": reference.name(), "@REF_SZ_ARG@": reference.sz_arg(),
+             "@REF_SZ_RES@": reference.sz_res(), "@REF_SZ_IW@": reference.sz_iw(),
+             "@REF_SZ_W@": reference.sz_w()}
     loop = _LOOP
     for marker, value in sizes.items():
         loop = loop.replace(marker, str(value))

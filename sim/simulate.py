@@ -9,8 +9,8 @@ RK4 step of the joint ODE of plant and controller per ``dt``) and sampled
 (the firmware step at each sample, its voltage held over ``steps_per_sample``
 plant RK4 steps).
 
-A run calls the period compiled to machine code with a fixed loop around it
-(:mod:`sim.compiled`, cached on disk), or, without a C compiler, interpreted
+A run calls the period and the reference compiled to machine code with a
+fixed loop around them (:mod:`sim.compiled`, cached on disk), or, without a C compiler, interpreted
 by CasADi as a ``mapaccum`` over the samples; the two give the same bits
 (tested).  Runs are evaluated in chunks so long runs can show progress.
 Times are ``t_k = k * (steps_per_sample * dt)``, as the C simulator forms them.
@@ -74,14 +74,14 @@ def period_function(kind: str) -> ca.Function:
     return closed_loop.period(kind)
 
 
-@functools.lru_cache(maxsize=4)
-def _compiled(kind: str):
-    return compiled.rollout(period_function(kind))
-
-
 @functools.lru_cache(maxsize=32)
 def _reference(trajectory: str, x_text: str, y_text: str) -> ca.Function:
     return reference.build_named(trajectory, x_text, y_text)
+
+
+@functools.lru_cache(maxsize=16)
+def _compiled(kind: str, trajectory: str, x_text: str, y_text: str):
+    return compiled.rollout(period_function(kind), _reference(trajectory, x_text, y_text))
 
 
 @functools.lru_cache(maxsize=64)
@@ -115,7 +115,7 @@ def rollout(config: Config, noise: np.ndarray | None = None, progress: bool = Fa
     steps = float(per_sample) if config.sim.control_rate > 0 else 0.0
     if steps > closed_loop.MAX_STEPS:
         raise ValueError(f"steps_per_sample = {per_sample}: at most {closed_loop.MAX_STEPS}")
-    runner = _compiled(kind)
+    runner = _compiled(kind, config.scenario.trajectory, config.reference.x, config.reference.y)
     gains = np.asarray(config.controller_vector(), dtype=float)
     world = np.asarray(config.plant_vector(), dtype=float)
     plant = np.concatenate([np.asarray(config.scenario.q0, float), [0.0, 0.0]])
@@ -125,16 +125,15 @@ def rollout(config: Config, noise: np.ndarray | None = None, progress: bool = Fa
     while done < samples:
         count = min(chunk, samples - done)
         times = np.arange(done, done + count, dtype=float) * (per_sample * step_dt)
-        start, middle, end = _references(config, times)
         chunk_noise = (np.zeros((count, len(names.PLANT_STATE))) if noise is None
                        else np.asarray(noise[done:done + count], dtype=float))
         if runner is not None:
             chunk_rows, chunk_truth, last, (plant, state) = runner.run(
-                plant, state, chunk_noise, start, middle, end, times, step_dt, steps, gains, world)
+                plant, state, chunk_noise, times, step_dt, steps, gains, world)
         else:
             chunk_rows, chunk_truth, last, (plant, state) = _interpreted(
-                kind, count, plant, state, chunk_noise, start, middle, end, times, step_dt,
-                steps, gains, world)
+                kind, count, plant, state, chunk_noise, *_references(config, times), times,
+                step_dt, steps, gains, world)
         rows.append(chunk_rows)
         truths.append(chunk_truth)
         done += count

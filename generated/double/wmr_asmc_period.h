@@ -40,10 +40,10 @@ const casadi_int* wmr_asmc_period_sparsity_in(casadi_int i);
 const casadi_int* wmr_asmc_period_sparsity_out(casadi_int i);
 int wmr_asmc_period_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
 int wmr_asmc_period_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define wmr_asmc_period_SZ_ARG 56
-#define wmr_asmc_period_SZ_RES 33
+#define wmr_asmc_period_SZ_ARG 196
+#define wmr_asmc_period_SZ_RES 93
 #define wmr_asmc_period_SZ_IW 0
-#define wmr_asmc_period_SZ_W 1135
+#define wmr_asmc_period_SZ_W 2975
 void wmr_asmc_period_casadi_version(int* major, int* minor, int* patch);
 int wmr_asmc_period_casadi_int_size(void);
 int wmr_asmc_period_casadi_real_size(void);

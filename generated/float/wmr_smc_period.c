@@ -40,8 +40,34 @@ extern "C" {
 #define casadi_f0 CASADI_PREFIX(f0)
 #define casadi_f1 CASADI_PREFIX(f1)
 #define casadi_f10 CASADI_PREFIX(f10)
+#define casadi_f100 CASADI_PREFIX(f100)
+#define casadi_f101 CASADI_PREFIX(f101)
+#define casadi_f102 CASADI_PREFIX(f102)
+#define casadi_f103 CASADI_PREFIX(f103)
+#define casadi_f104 CASADI_PREFIX(f104)
+#define casadi_f105 CASADI_PREFIX(f105)
+#define casadi_f106 CASADI_PREFIX(f106)
+#define casadi_f107 CASADI_PREFIX(f107)
+#define casadi_f108 CASADI_PREFIX(f108)
+#define casadi_f109 CASADI_PREFIX(f109)
 #define casadi_f11 CASADI_PREFIX(f11)
+#define casadi_f110 CASADI_PREFIX(f110)
+#define casadi_f111 CASADI_PREFIX(f111)
+#define casadi_f112 CASADI_PREFIX(f112)
+#define casadi_f113 CASADI_PREFIX(f113)
+#define casadi_f114 CASADI_PREFIX(f114)
+#define casadi_f115 CASADI_PREFIX(f115)
+#define casadi_f116 CASADI_PREFIX(f116)
+#define casadi_f117 CASADI_PREFIX(f117)
+#define casadi_f118 CASADI_PREFIX(f118)
+#define casadi_f119 CASADI_PREFIX(f119)
 #define casadi_f12 CASADI_PREFIX(f12)
+#define casadi_f120 CASADI_PREFIX(f120)
+#define casadi_f121 CASADI_PREFIX(f121)
+#define casadi_f122 CASADI_PREFIX(f122)
+#define casadi_f123 CASADI_PREFIX(f123)
+#define casadi_f124 CASADI_PREFIX(f124)
+#define casadi_f125 CASADI_PREFIX(f125)
 #define casadi_f13 CASADI_PREFIX(f13)
 #define casadi_f14 CASADI_PREFIX(f14)
 #define casadi_f15 CASADI_PREFIX(f15)
@@ -78,11 +104,65 @@ extern "C" {
 #define casadi_f43 CASADI_PREFIX(f43)
 #define casadi_f44 CASADI_PREFIX(f44)
 #define casadi_f45 CASADI_PREFIX(f45)
+#define casadi_f46 CASADI_PREFIX(f46)
+#define casadi_f47 CASADI_PREFIX(f47)
+#define casadi_f48 CASADI_PREFIX(f48)
+#define casadi_f49 CASADI_PREFIX(f49)
 #define casadi_f5 CASADI_PREFIX(f5)
+#define casadi_f50 CASADI_PREFIX(f50)
+#define casadi_f51 CASADI_PREFIX(f51)
+#define casadi_f52 CASADI_PREFIX(f52)
+#define casadi_f53 CASADI_PREFIX(f53)
+#define casadi_f54 CASADI_PREFIX(f54)
+#define casadi_f55 CASADI_PREFIX(f55)
+#define casadi_f56 CASADI_PREFIX(f56)
+#define casadi_f57 CASADI_PREFIX(f57)
+#define casadi_f58 CASADI_PREFIX(f58)
+#define casadi_f59 CASADI_PREFIX(f59)
 #define casadi_f6 CASADI_PREFIX(f6)
+#define casadi_f60 CASADI_PREFIX(f60)
+#define casadi_f61 CASADI_PREFIX(f61)
+#define casadi_f62 CASADI_PREFIX(f62)
+#define casadi_f63 CASADI_PREFIX(f63)
+#define casadi_f64 CASADI_PREFIX(f64)
+#define casadi_f65 CASADI_PREFIX(f65)
+#define casadi_f66 CASADI_PREFIX(f66)
+#define casadi_f67 CASADI_PREFIX(f67)
+#define casadi_f68 CASADI_PREFIX(f68)
+#define casadi_f69 CASADI_PREFIX(f69)
 #define casadi_f7 CASADI_PREFIX(f7)
+#define casadi_f70 CASADI_PREFIX(f70)
+#define casadi_f71 CASADI_PREFIX(f71)
+#define casadi_f72 CASADI_PREFIX(f72)
+#define casadi_f73 CASADI_PREFIX(f73)
+#define casadi_f74 CASADI_PREFIX(f74)
+#define casadi_f75 CASADI_PREFIX(f75)
+#define casadi_f76 CASADI_PREFIX(f76)
+#define casadi_f77 CASADI_PREFIX(f77)
+#define casadi_f78 CASADI_PREFIX(f78)
+#define casadi_f79 CASADI_PREFIX(f79)
 #define casadi_f8 CASADI_PREFIX(f8)
+#define casadi_f80 CASADI_PREFIX(f80)
+#define casadi_f81 CASADI_PREFIX(f81)
+#define casadi_f82 CASADI_PREFIX(f82)
+#define casadi_f83 CASADI_PREFIX(f83)
+#define casadi_f84 CASADI_PREFIX(f84)
+#define casadi_f85 CASADI_PREFIX(f85)
+#define casadi_f86 CASADI_PREFIX(f86)
+#define casadi_f87 CASADI_PREFIX(f87)
+#define casadi_f88 CASADI_PREFIX(f88)
+#define casadi_f89 CASADI_PREFIX(f89)
 #define casadi_f9 CASADI_PREFIX(f9)
+#define casadi_f90 CASADI_PREFIX(f90)
+#define casadi_f91 CASADI_PREFIX(f91)
+#define casadi_f92 CASADI_PREFIX(f92)
+#define casadi_f93 CASADI_PREFIX(f93)
+#define casadi_f94 CASADI_PREFIX(f94)
+#define casadi_f95 CASADI_PREFIX(f95)
+#define casadi_f96 CASADI_PREFIX(f96)
+#define casadi_f97 CASADI_PREFIX(f97)
+#define casadi_f98 CASADI_PREFIX(f98)
+#define casadi_f99 CASADI_PREFIX(f99)
 #define casadi_fabs CASADI_PREFIX(fabs)
 #define casadi_fmax CASADI_PREFIX(fmax)
 #define casadi_fmin CASADI_PREFIX(fmin)
@@ -144,8 +224,6 @@ casadi_real casadi_fabs(casadi_real x) {
 #endif
 }
 
-#define casadi_to_int(x) ((casadi_int) x)
-
 void casadi_copy(const casadi_real* x, casadi_int n, casadi_real* y) {
   (void)x; (void)n; (void)y;
   casadi_int i;
@@ -157,6 +235,8 @@ void casadi_copy(const casadi_real* x, casadi_int n, casadi_real* y) {
     }
   }
 }
+
+#define casadi_to_int(x) ((casadi_int) x)
 
 /* Configuration this file was compiled with */
 CASADI_SYMBOL_EXPORT void wmr_smc_period_casadi_version(int* major, int* minor, int* patch) {
@@ -1367,59 +1447,30 @@ static int casadi_f4(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   return 0;
 }
 
-/* wmr_hold_skip:(i0[22])->(o0[22]) */
-static int casadi_f6(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_done:(i0,i1[22])->(o0[22]) */
+static int casadi_f7(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
-  casadi_real a0;
-  a0=arg[0][0];
-  res[0][0]=a0;
-  a0=arg[0][1];
-  res[0][1]=a0;
-  a0=arg[0][2];
-  res[0][2]=a0;
-  a0=arg[0][3];
-  res[0][3]=a0;
-  a0=arg[0][4];
-  res[0][4]=a0;
-  a0=arg[0][5];
-  res[0][5]=a0;
-  a0=arg[0][6];
-  res[0][6]=a0;
-  a0=arg[0][7];
-  res[0][7]=a0;
-  a0=arg[0][8];
-  res[0][8]=a0;
-  a0=arg[0][9];
-  res[0][9]=a0;
-  a0=arg[0][10];
-  res[0][10]=a0;
-  a0=arg[0][11];
-  res[0][11]=a0;
-  a0=arg[0][12];
-  res[0][12]=a0;
-  a0=arg[0][13];
-  res[0][13]=a0;
-  a0=arg[0][14];
-  res[0][14]=a0;
-  a0=arg[0][15];
-  res[0][15]=a0;
-  a0=arg[0][16];
-  res[0][16]=a0;
-  a0=arg[0][17];
-  res[0][17]=a0;
-  a0=arg[0][18];
-  res[0][18]=a0;
-  a0=arg[0][19];
-  res[0][19]=a0;
-  a0=arg[0][20];
-  res[0][20]=a0;
-  a0=arg[0][21];
-  res[0][21]=a0;
+  const casadi_real *wr0;
+  /* #0: @0 = input[1][0] */
+  wr0 = arg[1] ? arg[1] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_skip_0:(i0[22])->(o0[22]) */
+static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
   return 0;
 }
 
 /* wmr_hold_step:(i0[22])->(o0[22]) */
-static int casadi_f7(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
@@ -1711,19 +1762,30 @@ static int casadi_f7(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   return 0;
 }
 
-/* wmr_hold_0:(i0,i1[22])->(o0[22]) */
-static int casadi_f5(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_0:(i0,i1[22])->(o0[22]) */
+static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f11(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f10(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_1:(i0[22])->(o0[22]) */
+static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_2:(i0[22])->(o0[22]) */
-static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+46, *w1=w+68;
   const casadi_real **arg1=arg+1, *wr0;
@@ -1732,29 +1794,40 @@ static int casadi_f9(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   /* #1: @1 = wmr_hold_step(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f7(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f11(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_step(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f7(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f11(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_1:(i0,i1[22])->(o0[22]) */
-static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_1:(i0,i1[22])->(o0[22]) */
+static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f9(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f17(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f16(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_2:(i0[22])->(o0[22]) */
+static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_4:(i0[22])->(o0[22]) */
-static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+90, *w1=w+112;
   const casadi_real **arg1=arg+1, *wr0;
@@ -1763,29 +1836,40 @@ static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw
   /* #1: @1 = wmr_hold_steps_2(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f9(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f17(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_steps_2(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f9(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f17(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_2:(i0,i1[22])->(o0[22]) */
-static int casadi_f10(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_2:(i0,i1[22])->(o0[22]) */
+static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f11(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f23(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f22(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_3:(i0[22])->(o0[22]) */
+static int casadi_f28(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_8:(i0[22])->(o0[22]) */
-static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f29(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+134, *w1=w+156;
   const casadi_real **arg1=arg+1, *wr0;
@@ -1794,29 +1878,40 @@ static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw
   /* #1: @1 = wmr_hold_steps_4(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f11(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f23(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_steps_4(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f11(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f23(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_3:(i0,i1[22])->(o0[22]) */
-static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_3:(i0,i1[22])->(o0[22]) */
+static int casadi_f27(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f13(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f29(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f28(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_4:(i0[22])->(o0[22]) */
+static int casadi_f34(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_16:(i0[22])->(o0[22]) */
-static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f35(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+178, *w1=w+200;
   const casadi_real **arg1=arg+1, *wr0;
@@ -1825,29 +1920,40 @@ static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw
   /* #1: @1 = wmr_hold_steps_8(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f13(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f29(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_steps_8(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f13(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f29(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_4:(i0,i1[22])->(o0[22]) */
-static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_4:(i0,i1[22])->(o0[22]) */
+static int casadi_f33(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f15(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f35(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f34(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_5:(i0[22])->(o0[22]) */
+static int casadi_f40(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_32:(i0[22])->(o0[22]) */
-static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f41(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+222, *w1=w+244;
   const casadi_real **arg1=arg+1, *wr0;
@@ -1856,29 +1962,40 @@ static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw
   /* #1: @1 = wmr_hold_steps_16(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f15(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f35(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_steps_16(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f15(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f35(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_5:(i0,i1[22])->(o0[22]) */
-static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_5:(i0,i1[22])->(o0[22]) */
+static int casadi_f39(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f17(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f41(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f40(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_6:(i0[22])->(o0[22]) */
+static int casadi_f46(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_64:(i0[22])->(o0[22]) */
-static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f47(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+266, *w1=w+288;
   const casadi_real **arg1=arg+1, *wr0;
@@ -1887,29 +2004,40 @@ static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw
   /* #1: @1 = wmr_hold_steps_32(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f17(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f41(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_steps_32(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f17(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f41(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_6:(i0,i1[22])->(o0[22]) */
-static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_6:(i0,i1[22])->(o0[22]) */
+static int casadi_f45(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f19(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f47(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f46(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_7:(i0[22])->(o0[22]) */
+static int casadi_f52(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_128:(i0[22])->(o0[22]) */
-static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f53(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+310, *w1=w+332;
   const casadi_real **arg1=arg+1, *wr0;
@@ -1918,29 +2046,40 @@ static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw
   /* #1: @1 = wmr_hold_steps_64(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f19(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f47(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_steps_64(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f19(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f47(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_7:(i0,i1[22])->(o0[22]) */
-static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_7:(i0,i1[22])->(o0[22]) */
+static int casadi_f51(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f21(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f53(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f52(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_8:(i0[22])->(o0[22]) */
+static int casadi_f58(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_256:(i0[22])->(o0[22]) */
-static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f59(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+354, *w1=w+376;
   const casadi_real **arg1=arg+1, *wr0;
@@ -1949,29 +2088,40 @@ static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw
   /* #1: @1 = wmr_hold_steps_128(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f21(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f53(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_steps_128(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f21(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f53(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_8:(i0,i1[22])->(o0[22]) */
-static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_8:(i0,i1[22])->(o0[22]) */
+static int casadi_f57(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f23(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f59(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f58(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_9:(i0[22])->(o0[22]) */
+static int casadi_f64(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_512:(i0[22])->(o0[22]) */
-static int casadi_f25(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f65(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+398, *w1=w+420;
   const casadi_real **arg1=arg+1, *wr0;
@@ -1980,29 +2130,40 @@ static int casadi_f25(const casadi_real** arg, casadi_real** res, casadi_int* iw
   /* #1: @1 = wmr_hold_steps_256(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f23(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f59(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_steps_256(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f23(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f59(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_9:(i0,i1[22])->(o0[22]) */
-static int casadi_f24(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_9:(i0,i1[22])->(o0[22]) */
+static int casadi_f63(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f25(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f65(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f64(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_10:(i0[22])->(o0[22]) */
+static int casadi_f70(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_1024:(i0[22])->(o0[22]) */
-static int casadi_f27(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f71(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+442, *w1=w+464;
   const casadi_real **arg1=arg+1, *wr0;
@@ -2011,29 +2172,40 @@ static int casadi_f27(const casadi_real** arg, casadi_real** res, casadi_int* iw
   /* #1: @1 = wmr_hold_steps_512(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f25(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f65(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_steps_512(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f25(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f65(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_10:(i0,i1[22])->(o0[22]) */
-static int casadi_f26(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_10:(i0,i1[22])->(o0[22]) */
+static int casadi_f69(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f27(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f71(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f70(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_11:(i0[22])->(o0[22]) */
+static int casadi_f76(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_2048:(i0[22])->(o0[22]) */
-static int casadi_f29(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f77(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+486, *w1=w+508;
   const casadi_real **arg1=arg+1, *wr0;
@@ -2042,29 +2214,40 @@ static int casadi_f29(const casadi_real** arg, casadi_real** res, casadi_int* iw
   /* #1: @1 = wmr_hold_steps_1024(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f27(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f71(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_steps_1024(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f27(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f71(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_11:(i0,i1[22])->(o0[22]) */
-static int casadi_f28(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_11:(i0,i1[22])->(o0[22]) */
+static int casadi_f75(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f29(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f77(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f76(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_12:(i0[22])->(o0[22]) */
+static int casadi_f82(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_4096:(i0[22])->(o0[22]) */
-static int casadi_f31(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f83(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+530, *w1=w+552;
   const casadi_real **arg1=arg+1, *wr0;
@@ -2073,29 +2256,40 @@ static int casadi_f31(const casadi_real** arg, casadi_real** res, casadi_int* iw
   /* #1: @1 = wmr_hold_steps_2048(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f29(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f77(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_steps_2048(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f29(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f77(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_12:(i0,i1[22])->(o0[22]) */
-static int casadi_f30(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_12:(i0,i1[22])->(o0[22]) */
+static int casadi_f81(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f31(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f83(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f82(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_13:(i0[22])->(o0[22]) */
+static int casadi_f88(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_8192:(i0[22])->(o0[22]) */
-static int casadi_f33(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f89(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+574, *w1=w+596;
   const casadi_real **arg1=arg+1, *wr0;
@@ -2104,29 +2298,40 @@ static int casadi_f33(const casadi_real** arg, casadi_real** res, casadi_int* iw
   /* #1: @1 = wmr_hold_steps_4096(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f31(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f83(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_steps_4096(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f31(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f83(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_13:(i0,i1[22])->(o0[22]) */
-static int casadi_f32(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_13:(i0,i1[22])->(o0[22]) */
+static int casadi_f87(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f33(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f89(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f88(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_14:(i0[22])->(o0[22]) */
+static int casadi_f94(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_16384:(i0[22])->(o0[22]) */
-static int casadi_f35(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f95(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+618, *w1=w+640;
   const casadi_real **arg1=arg+1, *wr0;
@@ -2135,29 +2340,40 @@ static int casadi_f35(const casadi_real** arg, casadi_real** res, casadi_int* iw
   /* #1: @1 = wmr_hold_steps_8192(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f33(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f89(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_steps_8192(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f33(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f89(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_14:(i0,i1[22])->(o0[22]) */
-static int casadi_f34(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_14:(i0,i1[22])->(o0[22]) */
+static int casadi_f93(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f35(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f95(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f94(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_15:(i0[22])->(o0[22]) */
+static int casadi_f100(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_32768:(i0[22])->(o0[22]) */
-static int casadi_f37(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f101(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+662, *w1=w+684;
   const casadi_real **arg1=arg+1, *wr0;
@@ -2166,29 +2382,40 @@ static int casadi_f37(const casadi_real** arg, casadi_real** res, casadi_int* iw
   /* #1: @1 = wmr_hold_steps_16384(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f35(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f95(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_steps_16384(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f35(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f95(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_15:(i0,i1[22])->(o0[22]) */
-static int casadi_f36(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_15:(i0,i1[22])->(o0[22]) */
+static int casadi_f99(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f37(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f101(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f100(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_16:(i0[22])->(o0[22]) */
+static int casadi_f106(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_65536:(i0[22])->(o0[22]) */
-static int casadi_f39(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f107(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+706, *w1=w+728;
   const casadi_real **arg1=arg+1, *wr0;
@@ -2197,29 +2424,40 @@ static int casadi_f39(const casadi_real** arg, casadi_real** res, casadi_int* iw
   /* #1: @1 = wmr_hold_steps_32768(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f37(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f101(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_steps_32768(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f37(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f101(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_16:(i0,i1[22])->(o0[22]) */
-static int casadi_f38(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_16:(i0,i1[22])->(o0[22]) */
+static int casadi_f105(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f39(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f107(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f106(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_17:(i0[22])->(o0[22]) */
+static int casadi_f112(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_131072:(i0[22])->(o0[22]) */
-static int casadi_f41(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f113(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+750, *w1=w+772;
   const casadi_real **arg1=arg+1, *wr0;
@@ -2228,29 +2466,40 @@ static int casadi_f41(const casadi_real** arg, casadi_real** res, casadi_int* iw
   /* #1: @1 = wmr_hold_steps_65536(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f39(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f107(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_steps_65536(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f39(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f107(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_17:(i0,i1[22])->(o0[22]) */
-static int casadi_f40(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_17:(i0,i1[22])->(o0[22]) */
+static int casadi_f111(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f41(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f113(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f112(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_18:(i0[22])->(o0[22]) */
+static int casadi_f118(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_262144:(i0[22])->(o0[22]) */
-static int casadi_f43(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f119(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+794, *w1=w+816;
   const casadi_real **arg1=arg+1, *wr0;
@@ -2259,29 +2508,40 @@ static int casadi_f43(const casadi_real** arg, casadi_real** res, casadi_int* iw
   /* #1: @1 = wmr_hold_steps_131072(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f41(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f113(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_steps_131072(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f41(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f113(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_18:(i0,i1[22])->(o0[22]) */
-static int casadi_f42(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_18:(i0,i1[22])->(o0[22]) */
+static int casadi_f117(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f43(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f119(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f118(arg+1, res, iw, w, 0)) return 1;
   }
   return 0;
 }
 
+/* wmr_hold_skip_19:(i0[22])->(o0[22]) */
+static int casadi_f124(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  const casadi_real *wr0;
+  /* #0: @0 = input[0][0] */
+  wr0 = arg[0] ? arg[0] : casadi_zeros;
+  /* #1: output[0][0] = @0 */
+  casadi_copy(wr0, 22, res[0]);
+  return 0;
+}
+
 /* wmr_hold_steps_524288:(i0[22])->(o0[22]) */
-static int casadi_f45(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f125(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real **res1=res+1, *w0=w+838, *w1=w+860;
   const casadi_real **arg1=arg+1, *wr0;
@@ -2290,24 +2550,1404 @@ static int casadi_f45(const casadi_real** arg, casadi_real** res, casadi_int* iw
   /* #1: @1 = wmr_hold_steps_262144(@0) */
   arg1[0]=wr0;
   res1[0]=w1;
-  if (casadi_f43(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f119(arg1, res1, iw, w, 0)) return 1;
   /* #2: @0 = wmr_hold_steps_262144(@1) */
   arg1[0]=w1;
   res1[0]=w0;
-  if (casadi_f43(arg1, res1, iw, w, 0)) return 1;
+  if (casadi_f119(arg1, res1, iw, w, 0)) return 1;
   /* #3: output[0][0] = @0 */
   casadi_copy(w0, 22, res[0]);
   return 0;
 }
 
-/* wmr_hold_19:(i0,i1[22])->(o0[22]) */
-static int casadi_f44(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+/* wmr_hold_bit_19:(i0,i1[22])->(o0[22]) */
+static int casadi_f123(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
-    if (casadi_f45(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f125(arg+1, res, iw, w, 0)) return 1;
   } else {
-    if (casadi_f6(arg+1, res, iw, w, 0)) return 1;
+    if (casadi_f124(arg+1, res, iw, w, 0)) return 1;
   }
+  return 0;
+}
+
+/* wmr_hold_level_19:(i0,i1[22])->(o0[22]) */
+static int casadi_f122(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+882, *w4=w+904;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_19(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f123(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_done(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f7(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_19:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f121(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f122(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_19:(i0,i1[22])->(o0[22]) */
+static int casadi_f120(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+929;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_19(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f121(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_18:(i0,i1[22])->(o0[22]) */
+static int casadi_f116(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+975, *w4=w+997;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_18(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f117(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_19(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f120(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_18:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f115(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f116(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_18:(i0,i1[22])->(o0[22]) */
+static int casadi_f114(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+1022;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_18(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f115(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_17:(i0,i1[22])->(o0[22]) */
+static int casadi_f110(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+1068, *w4=w+1090;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_17(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f111(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_18(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f114(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_17:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f109(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f110(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_17:(i0,i1[22])->(o0[22]) */
+static int casadi_f108(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+1115;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_17(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f109(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_16:(i0,i1[22])->(o0[22]) */
+static int casadi_f104(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+1161, *w4=w+1183;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_16(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f105(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_17(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f108(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_16:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f103(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f104(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_16:(i0,i1[22])->(o0[22]) */
+static int casadi_f102(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+1208;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_16(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f103(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_15:(i0,i1[22])->(o0[22]) */
+static int casadi_f98(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+1254, *w4=w+1276;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_15(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f99(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_16(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f102(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_15:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f97(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f98(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_15:(i0,i1[22])->(o0[22]) */
+static int casadi_f96(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+1301;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_15(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f97(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_14:(i0,i1[22])->(o0[22]) */
+static int casadi_f92(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+1347, *w4=w+1369;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_14(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f93(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_15(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f96(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_14:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f91(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f92(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_14:(i0,i1[22])->(o0[22]) */
+static int casadi_f90(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+1394;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_14(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f91(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_13:(i0,i1[22])->(o0[22]) */
+static int casadi_f86(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+1440, *w4=w+1462;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_13(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f87(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_14(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f90(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_13:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f85(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f86(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_13:(i0,i1[22])->(o0[22]) */
+static int casadi_f84(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+1487;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_13(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f85(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_12:(i0,i1[22])->(o0[22]) */
+static int casadi_f80(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+1533, *w4=w+1555;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_12(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f81(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_13(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f84(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_12:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f79(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f80(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_12:(i0,i1[22])->(o0[22]) */
+static int casadi_f78(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+1580;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_12(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f79(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_11:(i0,i1[22])->(o0[22]) */
+static int casadi_f74(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+1626, *w4=w+1648;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_11(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f75(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_12(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f78(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_11:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f73(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f74(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_11:(i0,i1[22])->(o0[22]) */
+static int casadi_f72(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+1673;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_11(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f73(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_10:(i0,i1[22])->(o0[22]) */
+static int casadi_f68(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+1719, *w4=w+1741;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_10(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f69(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_11(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f72(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_10:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f67(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f68(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_10:(i0,i1[22])->(o0[22]) */
+static int casadi_f66(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+1766;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_10(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f67(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_9:(i0,i1[22])->(o0[22]) */
+static int casadi_f62(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+1812, *w4=w+1834;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_9(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f63(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_10(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f66(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_9:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f61(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f62(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_9:(i0,i1[22])->(o0[22]) */
+static int casadi_f60(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+1859;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_9(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f61(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_8:(i0,i1[22])->(o0[22]) */
+static int casadi_f56(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+1905, *w4=w+1927;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_8(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f57(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_9(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f60(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_8:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f55(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f56(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_8:(i0,i1[22])->(o0[22]) */
+static int casadi_f54(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+1952;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_8(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f55(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_7:(i0,i1[22])->(o0[22]) */
+static int casadi_f50(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+1998, *w4=w+2020;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_7(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f51(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_8(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f54(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_7:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f49(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f50(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_7:(i0,i1[22])->(o0[22]) */
+static int casadi_f48(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+2045;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_7(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f49(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_6:(i0,i1[22])->(o0[22]) */
+static int casadi_f44(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+2091, *w4=w+2113;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_6(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f45(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_7(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f48(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_6:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f43(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f44(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_6:(i0,i1[22])->(o0[22]) */
+static int casadi_f42(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+2138;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_6(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f43(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_5:(i0,i1[22])->(o0[22]) */
+static int casadi_f38(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+2184, *w4=w+2206;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_5(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f39(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_6(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f42(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_5:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f37(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f38(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_5:(i0,i1[22])->(o0[22]) */
+static int casadi_f36(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+2231;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_5(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f37(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_4:(i0,i1[22])->(o0[22]) */
+static int casadi_f32(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+2277, *w4=w+2299;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_4(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f33(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_5(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f36(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_4:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f31(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f32(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_4:(i0,i1[22])->(o0[22]) */
+static int casadi_f30(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+2324;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_4(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f31(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_3:(i0,i1[22])->(o0[22]) */
+static int casadi_f26(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+2370, *w4=w+2392;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_3(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f27(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_4(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f30(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_3:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f25(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f26(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_3:(i0,i1[22])->(o0[22]) */
+static int casadi_f24(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+2417;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_3(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f25(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_2:(i0,i1[22])->(o0[22]) */
+static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+2463, *w4=w+2485;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_2(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f21(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_3(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f24(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_2:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f20(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_2:(i0,i1[22])->(o0[22]) */
+static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+2510;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_2(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f19(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_1:(i0,i1[22])->(o0[22]) */
+static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+2556, *w4=w+2578;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_1(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f15(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_2(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f18(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_1:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f14(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_1:(i0,i1[22])->(o0[22]) */
+static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+2603;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_1(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f13(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_level_0:(i0,i1[22])->(o0[22]) */
+static int casadi_f8(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, w2, *w3=w+2649, *w4=w+2671;
+  const casadi_real **arg1=arg+2, *wr3;
+  /* #0: @0 = input[0][0] */
+  w0 = arg[0] ? arg[0][0] : 0;
+  /* #1: @1 = 2 */
+  w1 = 2.f;
+  /* #2: @1 = (@0/@1) */
+  w1  = (w0/w1);
+  /* #3: @1 = floorf(@1) */
+  w1 = floorf( w1 );
+  /* #4: @2 = (2.f*@1) */
+  w2 = (2.f* w1 );
+  /* #5: @0 = (@0-@2) */
+  w0 -= w2;
+  /* #6: @3 = input[1][0] */
+  wr3 = arg[1] ? arg[1] : casadi_zeros;
+  /* #7: @4 = wmr_hold_bit_0(@0, @3) */
+  arg1[0]=(&w0);
+  arg1[1]=wr3;
+  res1[0]=w4;
+  if (casadi_f9(arg1, res1, iw, w, 0)) return 1;
+  /* #8: @3 = wmr_hold_1(@1, @4) */
+  arg1[0]=(&w1);
+  arg1[1]=w4;
+  res1[0]=w3;
+  if (casadi_f12(arg1, res1, iw, w, 0)) return 1;
+  /* #9: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
+  return 0;
+}
+
+/* wmr_hold_from_0:(i0,i1,i2[22])->(o0[22]) */
+static int casadi_f6(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  if (arg[0] ? casadi_to_int(*arg[0]) : 0) {
+    if (casadi_f8(arg+1, res, iw, w, 0)) return 1;
+  } else {
+    if (casadi_f7(arg+1, res, iw, w, 0)) return 1;
+  }
+  return 0;
+}
+
+/* wmr_hold_0:(i0,i1[22])->(o0[22]) */
+static int casadi_f5(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real **res1=res+1, w0, w1, *w3=w+2696;
+  const casadi_real **arg1=arg+2, *wr2;
+  /* #0: @0 = 0 */
+  w0 = 0.f;
+  /* #1: @1 = input[0][0] */
+  w1 = arg[0] ? arg[0][0] : 0;
+  /* #2: @0 = (@0<@1) */
+  w0  = (w0<w1);
+  /* #3: @2 = input[1][0] */
+  wr2 = arg[1] ? arg[1] : casadi_zeros;
+  /* #4: @3 = wmr_hold_from_0(@0, @1, @2) */
+  arg1[0]=(&w0);
+  arg1[1]=(&w1);
+  arg1[2]=wr2;
+  res1[0]=w3;
+  if (casadi_f6(arg1, res1, iw, w, 0)) return 1;
+  /* #5: output[0][0] = @3 */
+  casadi_copy(w3, 22, res[0]);
   return 0;
 }
 
@@ -2315,366 +3955,73 @@ static int casadi_f44(const casadi_real** arg, casadi_real** res, casadi_int* iw
 static int casadi_f3(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_int i;
-  casadi_real **res1=res+4, *rr, w00, w01, w02, w03, w04, w05, w06, w07, w08, w09;
-  casadi_real w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21;
-  casadi_real *w22=w+882, *w23=w+887, *w24=w+891, *w25=w+896, *w26=w+903, *w27=w+910, w28, w29, *w32=w+917, *w33=w+919, *w34=w+923, *w35=w+947;
-  casadi_real *w36=w+955, *w37=w+977;
-  const casadi_real **arg1=arg+11, *cs, *wr30, *wr31;
+  casadi_real **res1=res+4, *rr, w00, *w01=w+2742, w02, *w03=w+2747, *w04=w+2751, *w05=w+2756, *w06=w+2763, *w07=w+2770, w08, w09;
+  casadi_real *w12=w+2777, *w13=w+2779, *w14=w+2783, *w15=w+2807, *w16=w+2815, *w17=w+2837;
+  const casadi_real **arg1=arg+11, *cs, *wr10, *wr11;
   /* #0: @0 = input[8][0] */
   w00 = arg[8] ? arg[8][0] : 0;
-  /* #1: @1 = 524288 */
-  w01 = 524288.f;
-  /* #2: @1 = (@0/@1) */
-  w01  = (w00/w01);
-  /* #3: @1 = floorf(@1) */
-  w01 = floorf( w01 );
-  /* #4: @2 = 2 */
-  w02 = 2.f;
-  /* #5: @1 = fmodf(@1,@2) */
-  w01  = fmodf(w01,w02);
-  /* #6: @2 = 262144 */
-  w02 = 262144.f;
-  /* #7: @2 = (@0/@2) */
-  w02  = (w00/w02);
-  /* #8: @2 = floorf(@2) */
-  w02 = floorf( w02 );
-  /* #9: @3 = 2 */
-  w03 = 2.f;
-  /* #10: @2 = fmodf(@2,@3) */
-  w02  = fmodf(w02,w03);
-  /* #11: @3 = 131072 */
-  w03 = 131072.f;
-  /* #12: @3 = (@0/@3) */
-  w03  = (w00/w03);
-  /* #13: @3 = floorf(@3) */
-  w03 = floorf( w03 );
-  /* #14: @4 = 2 */
-  w04 = 2.f;
-  /* #15: @3 = fmodf(@3,@4) */
-  w03  = fmodf(w03,w04);
-  /* #16: @4 = 65536 */
-  w04 = 65536.f;
-  /* #17: @4 = (@0/@4) */
-  w04  = (w00/w04);
-  /* #18: @4 = floorf(@4) */
-  w04 = floorf( w04 );
-  /* #19: @5 = 2 */
-  w05 = 2.f;
-  /* #20: @4 = fmodf(@4,@5) */
-  w04  = fmodf(w04,w05);
-  /* #21: @5 = 32768 */
-  w05 = 32768.f;
-  /* #22: @5 = (@0/@5) */
-  w05  = (w00/w05);
-  /* #23: @5 = floorf(@5) */
-  w05 = floorf( w05 );
-  /* #24: @6 = 2 */
-  w06 = 2.f;
-  /* #25: @5 = fmodf(@5,@6) */
-  w05  = fmodf(w05,w06);
-  /* #26: @6 = 16384 */
-  w06 = 16384.f;
-  /* #27: @6 = (@0/@6) */
-  w06  = (w00/w06);
-  /* #28: @6 = floorf(@6) */
-  w06 = floorf( w06 );
-  /* #29: @7 = 2 */
-  w07 = 2.f;
-  /* #30: @6 = fmodf(@6,@7) */
-  w06  = fmodf(w06,w07);
-  /* #31: @7 = 8192 */
-  w07 = 8192.f;
-  /* #32: @7 = (@0/@7) */
-  w07  = (w00/w07);
-  /* #33: @7 = floorf(@7) */
-  w07 = floorf( w07 );
-  /* #34: @8 = 2 */
-  w08 = 2.f;
-  /* #35: @7 = fmodf(@7,@8) */
-  w07  = fmodf(w07,w08);
-  /* #36: @8 = 4096 */
-  w08 = 4096.f;
-  /* #37: @8 = (@0/@8) */
-  w08  = (w00/w08);
-  /* #38: @8 = floorf(@8) */
-  w08 = floorf( w08 );
-  /* #39: @9 = 2 */
-  w09 = 2.f;
-  /* #40: @8 = fmodf(@8,@9) */
-  w08  = fmodf(w08,w09);
-  /* #41: @9 = 2048 */
-  w09 = 2048.f;
-  /* #42: @9 = (@0/@9) */
-  w09  = (w00/w09);
-  /* #43: @9 = floorf(@9) */
-  w09 = floorf( w09 );
-  /* #44: @10 = 2 */
-  w10 = 2.f;
-  /* #45: @9 = fmodf(@9,@10) */
-  w09  = fmodf(w09,w10);
-  /* #46: @10 = 1024 */
-  w10 = 1024.f;
-  /* #47: @10 = (@0/@10) */
-  w10  = (w00/w10);
-  /* #48: @10 = floorf(@10) */
-  w10 = floorf( w10 );
-  /* #49: @11 = 2 */
-  w11 = 2.f;
-  /* #50: @10 = fmodf(@10,@11) */
-  w10  = fmodf(w10,w11);
-  /* #51: @11 = 512 */
-  w11 = 512.f;
-  /* #52: @11 = (@0/@11) */
-  w11  = (w00/w11);
-  /* #53: @11 = floorf(@11) */
-  w11 = floorf( w11 );
-  /* #54: @12 = 2 */
-  w12 = 2.f;
-  /* #55: @11 = fmodf(@11,@12) */
-  w11  = fmodf(w11,w12);
-  /* #56: @12 = 256 */
-  w12 = 256.f;
-  /* #57: @12 = (@0/@12) */
-  w12  = (w00/w12);
-  /* #58: @12 = floorf(@12) */
-  w12 = floorf( w12 );
-  /* #59: @13 = 2 */
-  w13 = 2.f;
-  /* #60: @12 = fmodf(@12,@13) */
-  w12  = fmodf(w12,w13);
-  /* #61: @13 = 128 */
-  w13 = 128.f;
-  /* #62: @13 = (@0/@13) */
-  w13  = (w00/w13);
-  /* #63: @13 = floorf(@13) */
-  w13 = floorf( w13 );
-  /* #64: @14 = 2 */
-  w14 = 2.f;
-  /* #65: @13 = fmodf(@13,@14) */
-  w13  = fmodf(w13,w14);
-  /* #66: @14 = 64 */
-  w14 = 64.f;
-  /* #67: @14 = (@0/@14) */
-  w14  = (w00/w14);
-  /* #68: @14 = floorf(@14) */
-  w14 = floorf( w14 );
-  /* #69: @15 = 2 */
-  w15 = 2.f;
-  /* #70: @14 = fmodf(@14,@15) */
-  w14  = fmodf(w14,w15);
-  /* #71: @15 = 32 */
-  w15 = 32.f;
-  /* #72: @15 = (@0/@15) */
-  w15  = (w00/w15);
-  /* #73: @15 = floorf(@15) */
-  w15 = floorf( w15 );
-  /* #74: @16 = 2 */
-  w16 = 2.f;
-  /* #75: @15 = fmodf(@15,@16) */
-  w15  = fmodf(w15,w16);
-  /* #76: @16 = 16 */
-  w16 = 16.f;
-  /* #77: @16 = (@0/@16) */
-  w16  = (w00/w16);
-  /* #78: @16 = floorf(@16) */
-  w16 = floorf( w16 );
-  /* #79: @17 = 2 */
-  w17 = 2.f;
-  /* #80: @16 = fmodf(@16,@17) */
-  w16  = fmodf(w16,w17);
-  /* #81: @17 = 8 */
-  w17 = 8.f;
-  /* #82: @17 = (@0/@17) */
-  w17  = (w00/w17);
-  /* #83: @17 = floorf(@17) */
-  w17 = floorf( w17 );
-  /* #84: @18 = 2 */
-  w18 = 2.f;
-  /* #85: @17 = fmodf(@17,@18) */
-  w17  = fmodf(w17,w18);
-  /* #86: @18 = 4 */
-  w18 = 4.f;
-  /* #87: @18 = (@0/@18) */
-  w18  = (w00/w18);
-  /* #88: @18 = floorf(@18) */
-  w18 = floorf( w18 );
-  /* #89: @19 = 2 */
-  w19 = 2.f;
-  /* #90: @18 = fmodf(@18,@19) */
-  w18  = fmodf(w18,w19);
-  /* #91: @19 = 2 */
-  w19 = 2.f;
-  /* #92: @19 = (@0/@19) */
-  w19  = (w00/w19);
-  /* #93: @19 = floorf(@19) */
-  w19 = floorf( w19 );
-  /* #94: @20 = 2 */
-  w20 = 2.f;
-  /* #95: @19 = fmodf(@19,@20) */
-  w19  = fmodf(w19,w20);
-  /* #96: @20 = floorf(@0) */
-  w20 = floorf( w00 );
-  /* #97: @21 = 2 */
-  w21 = 2.f;
-  /* #98: @20 = fmodf(@20,@21) */
-  w20  = fmodf(w20,w21);
-  /* #99: @22 = input[0][0] */
-  casadi_copy(arg[0], 5, w22);
-  /* #100: @21 = 0 */
-  w21 = 0.f;
-  /* #101: @23 = input[1][0] */
-  casadi_copy(arg[1], 4, w23);
-  /* #102: @24 = input[2][0] */
-  casadi_copy(arg[2], 5, w24);
-  /* #103: @25 = input[3][0] */
-  casadi_copy(arg[3], 7, w25);
-  /* #104: @26 = input[4][0] */
-  casadi_copy(arg[4], 7, w26);
-  /* #105: @27 = input[5][0] */
-  casadi_copy(arg[5], 7, w27);
-  /* #106: @28 = input[6][0] */
-  w28 = arg[6] ? arg[6][0] : 0;
-  /* #107: @29 = input[7][0] */
-  w29 = arg[7] ? arg[7][0] : 0;
-  /* #108: @30 = input[9][0] */
-  wr30 = arg[9] ? arg[9] : casadi_zeros;
-  /* #109: @31 = input[10][0] */
-  wr31 = arg[10] ? arg[10] : casadi_zeros;
-  /* #110: {@32, @33, @34, @35} = wmr_smc_period_sample(@22, @23, @24, @25, @26, @27, @28, @29, @0, @30, @31) */
-  arg1[0]=w22;
-  arg1[1]=w23;
-  arg1[2]=w24;
-  arg1[3]=w25;
-  arg1[4]=w26;
-  arg1[5]=w27;
-  arg1[6]=(&w28);
-  arg1[7]=(&w29);
+  /* #1: @1 = input[0][0] */
+  casadi_copy(arg[0], 5, w01);
+  /* #2: @2 = 0 */
+  w02 = 0.f;
+  /* #3: @3 = input[1][0] */
+  casadi_copy(arg[1], 4, w03);
+  /* #4: @4 = input[2][0] */
+  casadi_copy(arg[2], 5, w04);
+  /* #5: @5 = input[3][0] */
+  casadi_copy(arg[3], 7, w05);
+  /* #6: @6 = input[4][0] */
+  casadi_copy(arg[4], 7, w06);
+  /* #7: @7 = input[5][0] */
+  casadi_copy(arg[5], 7, w07);
+  /* #8: @8 = input[6][0] */
+  w08 = arg[6] ? arg[6][0] : 0;
+  /* #9: @9 = input[7][0] */
+  w09 = arg[7] ? arg[7][0] : 0;
+  /* #10: @10 = input[9][0] */
+  wr10 = arg[9] ? arg[9] : casadi_zeros;
+  /* #11: @11 = input[10][0] */
+  wr11 = arg[10] ? arg[10] : casadi_zeros;
+  /* #12: {@12, @13, @14, @15} = wmr_smc_period_sample(@1, @3, @4, @5, @6, @7, @8, @9, @0, @10, @11) */
+  arg1[0]=w01;
+  arg1[1]=w03;
+  arg1[2]=w04;
+  arg1[3]=w05;
+  arg1[4]=w06;
+  arg1[5]=w07;
+  arg1[6]=(&w08);
+  arg1[7]=(&w09);
   arg1[8]=(&w00);
-  arg1[9]=wr30;
-  arg1[10]=wr31;
-  res1[0]=w32;
-  res1[1]=w33;
-  res1[2]=w34;
-  res1[3]=w35;
+  arg1[9]=wr10;
+  arg1[10]=wr11;
+  res1[0]=w12;
+  res1[1]=w13;
+  res1[2]=w14;
+  res1[3]=w15;
   if (casadi_f4(arg1, res1, iw, w, 0)) return 1;
-  /* #111: @36 = vertcat(@22, @21, @32, @28, @29, @31) */
-  rr=w36;
-  for (i=0, cs=w22; i<5; ++i) *rr++ = *cs++;
-  *rr++ = w21;
-  for (i=0, cs=w32; i<2; ++i) *rr++ = *cs++;
-  *rr++ = w28;
-  *rr++ = w29;
-  for (i=0, cs=wr31; i<12; ++i) *rr++ = *cs++;
-  /* #112: @37 = wmr_hold_0(@20, @36) */
-  arg1[0]=(&w20);
-  arg1[1]=w36;
-  res1[0]=w37;
+  /* #13: @16 = vertcat(@1, @2, @12, @8, @9, @11) */
+  rr=w16;
+  for (i=0, cs=w01; i<5; ++i) *rr++ = *cs++;
+  *rr++ = w02;
+  for (i=0, cs=w12; i<2; ++i) *rr++ = *cs++;
+  *rr++ = w08;
+  *rr++ = w09;
+  for (i=0, cs=wr11; i<12; ++i) *rr++ = *cs++;
+  /* #14: @17 = wmr_hold_0(@0, @16) */
+  arg1[0]=(&w00);
+  arg1[1]=w16;
+  res1[0]=w17;
   if (casadi_f5(arg1, res1, iw, w, 0)) return 1;
-  /* #113: @36 = wmr_hold_1(@19, @37) */
-  arg1[0]=(&w19);
-  arg1[1]=w37;
-  res1[0]=w36;
-  if (casadi_f8(arg1, res1, iw, w, 0)) return 1;
-  /* #114: @37 = wmr_hold_2(@18, @36) */
-  arg1[0]=(&w18);
-  arg1[1]=w36;
-  res1[0]=w37;
-  if (casadi_f10(arg1, res1, iw, w, 0)) return 1;
-  /* #115: @36 = wmr_hold_3(@17, @37) */
-  arg1[0]=(&w17);
-  arg1[1]=w37;
-  res1[0]=w36;
-  if (casadi_f12(arg1, res1, iw, w, 0)) return 1;
-  /* #116: @37 = wmr_hold_4(@16, @36) */
-  arg1[0]=(&w16);
-  arg1[1]=w36;
-  res1[0]=w37;
-  if (casadi_f14(arg1, res1, iw, w, 0)) return 1;
-  /* #117: @36 = wmr_hold_5(@15, @37) */
-  arg1[0]=(&w15);
-  arg1[1]=w37;
-  res1[0]=w36;
-  if (casadi_f16(arg1, res1, iw, w, 0)) return 1;
-  /* #118: @37 = wmr_hold_6(@14, @36) */
-  arg1[0]=(&w14);
-  arg1[1]=w36;
-  res1[0]=w37;
-  if (casadi_f18(arg1, res1, iw, w, 0)) return 1;
-  /* #119: @36 = wmr_hold_7(@13, @37) */
-  arg1[0]=(&w13);
-  arg1[1]=w37;
-  res1[0]=w36;
-  if (casadi_f20(arg1, res1, iw, w, 0)) return 1;
-  /* #120: @37 = wmr_hold_8(@12, @36) */
-  arg1[0]=(&w12);
-  arg1[1]=w36;
-  res1[0]=w37;
-  if (casadi_f22(arg1, res1, iw, w, 0)) return 1;
-  /* #121: @36 = wmr_hold_9(@11, @37) */
-  arg1[0]=(&w11);
-  arg1[1]=w37;
-  res1[0]=w36;
-  if (casadi_f24(arg1, res1, iw, w, 0)) return 1;
-  /* #122: @37 = wmr_hold_10(@10, @36) */
-  arg1[0]=(&w10);
-  arg1[1]=w36;
-  res1[0]=w37;
-  if (casadi_f26(arg1, res1, iw, w, 0)) return 1;
-  /* #123: @36 = wmr_hold_11(@9, @37) */
-  arg1[0]=(&w09);
-  arg1[1]=w37;
-  res1[0]=w36;
-  if (casadi_f28(arg1, res1, iw, w, 0)) return 1;
-  /* #124: @37 = wmr_hold_12(@8, @36) */
-  arg1[0]=(&w08);
-  arg1[1]=w36;
-  res1[0]=w37;
-  if (casadi_f30(arg1, res1, iw, w, 0)) return 1;
-  /* #125: @36 = wmr_hold_13(@7, @37) */
-  arg1[0]=(&w07);
-  arg1[1]=w37;
-  res1[0]=w36;
-  if (casadi_f32(arg1, res1, iw, w, 0)) return 1;
-  /* #126: @37 = wmr_hold_14(@6, @36) */
-  arg1[0]=(&w06);
-  arg1[1]=w36;
-  res1[0]=w37;
-  if (casadi_f34(arg1, res1, iw, w, 0)) return 1;
-  /* #127: @36 = wmr_hold_15(@5, @37) */
-  arg1[0]=(&w05);
-  arg1[1]=w37;
-  res1[0]=w36;
-  if (casadi_f36(arg1, res1, iw, w, 0)) return 1;
-  /* #128: @37 = wmr_hold_16(@4, @36) */
-  arg1[0]=(&w04);
-  arg1[1]=w36;
-  res1[0]=w37;
-  if (casadi_f38(arg1, res1, iw, w, 0)) return 1;
-  /* #129: @36 = wmr_hold_17(@3, @37) */
-  arg1[0]=(&w03);
-  arg1[1]=w37;
-  res1[0]=w36;
-  if (casadi_f40(arg1, res1, iw, w, 0)) return 1;
-  /* #130: @37 = wmr_hold_18(@2, @36) */
-  arg1[0]=(&w02);
-  arg1[1]=w36;
-  res1[0]=w37;
-  if (casadi_f42(arg1, res1, iw, w, 0)) return 1;
-  /* #131: @36 = wmr_hold_19(@1, @37) */
-  arg1[0]=(&w01);
-  arg1[1]=w37;
-  res1[0]=w36;
-  if (casadi_f44(arg1, res1, iw, w, 0)) return 1;
-  /* #132: @22 = @36[:5] */
-  for (rr=w22, cs=w36+0; cs!=w36+5; cs+=1) *rr++ = *cs;
-  /* #133: output[0][0] = @22 */
-  casadi_copy(w22, 5, res[0]);
-  /* #134: output[1][0] = @33 */
-  casadi_copy(w33, 4, res[1]);
-  /* #135: output[2][0] = @34 */
-  casadi_copy(w34, 24, res[2]);
-  /* #136: output[3][0] = @35 */
-  casadi_copy(w35, 8, res[3]);
+  /* #15: @1 = @17[:5] */
+  for (rr=w01, cs=w17+0; cs!=w17+5; cs+=1) *rr++ = *cs;
+  /* #16: output[0][0] = @1 */
+  casadi_copy(w01, 5, res[0]);
+  /* #17: output[1][0] = @13 */
+  casadi_copy(w13, 4, res[1]);
+  /* #18: output[2][0] = @14 */
+  casadi_copy(w14, 24, res[2]);
+  /* #19: output[3][0] = @15 */
+  casadi_copy(w15, 8, res[3]);
   return 0;
 }
 
@@ -2692,8 +4039,8 @@ static int casadi_f1(const casadi_real** arg, casadi_real** res, casadi_int* iw,
 /* wmr_smc_period:(plant_state[5],controller_state[4],noise[5],reference_start[7],reference_mid[7],reference_end[7],t,dt,steps,controller_parameters[24],plant_parameters[12])->(plant_state_next[5],controller_state_next[4],row[24],truth[8]) */
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
-  casadi_real **res1=res+4, w00, w01, *w02=w+1059, *w03=w+1064, *w04=w+1068, *w05=w+1073, *w06=w+1080, *w07=w+1087, w08, w09, *w12=w+1094;
-  casadi_real *w13=w+1099, *w14=w+1103, *w15=w+1127;
+  casadi_real **res1=res+4, w00, w01, *w02=w+2899, *w03=w+2904, *w04=w+2908, *w05=w+2913, *w06=w+2920, *w07=w+2927, w08, w09, *w12=w+2934;
+  casadi_real *w13=w+2939, *w14=w+2943, *w15=w+2967;
   const casadi_real **arg1=arg+11, *wr10, *wr11;
   /* #0: @0 = 0 */
   w00 = 0.f;
@@ -2840,19 +4187,19 @@ CASADI_SYMBOL_EXPORT const casadi_int* wmr_smc_period_sparsity_out(casadi_int i)
 
 CASADI_SYMBOL_EXPORT int wmr_smc_period_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   (void)sz_arg; (void)sz_res; (void)sz_iw; (void)sz_w;
-  if (sz_arg) *sz_arg = 56;
-  if (sz_res) *sz_res = 33;
+  if (sz_arg) *sz_arg = 196;
+  if (sz_res) *sz_res = 93;
   if (sz_iw) *sz_iw = 0;
-  if (sz_w) *sz_w = 1135;
+  if (sz_w) *sz_w = 2975;
   return 0;
 }
 
 CASADI_SYMBOL_EXPORT int wmr_smc_period_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   (void)sz_arg; (void)sz_res; (void)sz_iw; (void)sz_w;
-  if (sz_arg) *sz_arg = 56*sizeof(const casadi_real*);
-  if (sz_res) *sz_res = 33*sizeof(casadi_real*);
+  if (sz_arg) *sz_arg = 196*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 93*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
-  if (sz_w) *sz_w = 1135*sizeof(casadi_real);
+  if (sz_w) *sz_w = 2975*sizeof(casadi_real);
   return 0;
 }
 

@@ -2,50 +2,45 @@
 
 #include <string.h>
 
-#include "wmr_plant_rk4.h"
+#include "wmr_asmc_period.h"
+#include "wmr_reference_eight.h"
+#include "wmr_reference_line.h"
 
-_Static_assert(wmr_plant_rk4_SZ_IW == 0 && wmr_plant_rk4_SZ_W == 0, "called without work arrays");
+_Static_assert(wmr_asmc_period_SZ_IW == 0 && wmr_reference_eight_SZ_W == 0
+               && wmr_reference_line_SZ_W == 0, "work arrays as sized below");
 
-void plant_world_init(plant_world_t *p, const float q0[3], const float parameters[WMR_NP_PLANT],
-                      float dt_s, uint32_t steps_per_sample)
+/* The period's work memory: static, so the control stack stays small. */
+static float work[wmr_asmc_period_SZ_W];
+
+void plant_world_init(plant_world_t *p, const closed_loop_config_t *cfg)
 {
     memset(p, 0, sizeof *p);
-    memcpy(p->state, q0, 3u * sizeof(float)); /* starts at rest */
-    memcpy(p->parameters, parameters, sizeof p->parameters);
-    p->dt_s = dt_s;
-    p->steps_per_sample = steps_per_sample;
+    memcpy(p->plant, cfg->q0, 3u * sizeof(float)); /* starts at rest */
+    p->state[WMR_CONTROLLER_STATE_GAMMA_1] = cfg->initial_gamma[0];
+    p->state[WMR_CONTROLLER_STATE_GAMMA_2] = cfg->initial_gamma[1];
+    memcpy(p->controller, cfg->controller, sizeof p->controller);
+    memcpy(p->parameters, cfg->plant, sizeof p->parameters);
+    p->dt_s = cfg->dt_s;
+    p->steps = (float)cfg->steps_per_sample;
+    p->trajectory = cfg->trajectory;
 }
 
-static void sense(void *ctx, hal_sensors_t *out)
+int plant_world_period(plant_world_t *p, float row[WMR_NCSV], float truth[WMR_NTRUTH])
 {
-    const plant_world_t *p = ctx;
-    /* Ideal encoders and pose estimate: (49) from the true body velocities. */
-    const float half = 0.5f * p->parameters[WMR_PLANT_PARAMETER_WHEEL_SEPARATION];
-    const float r = p->parameters[WMR_PLANT_PARAMETER_WHEEL_RADIUS];
-    const float v = p->state[WMR_PLANT_STATE_V], w = p->state[WMR_PLANT_STATE_W];
-    out->wheel_speed_rad_s[WMR_WHEEL_RIGHT] = (v + half * w) / r;
-    out->wheel_speed_rad_s[WMR_WHEEL_LEFT] = (v - half * w) / r;
-    out->x_m = p->state[WMR_PLANT_STATE_X];
-    out->y_m = p->state[WMR_PLANT_STATE_Y];
-    out->theta_rad = p->state[WMR_PLANT_STATE_THETA];
-}
-
-static void advance(void *ctx, const hal_actuators_t *u, float period_s)
-{
-    plant_world_t *p = ctx;
-    (void)period_s; /* the plant keeps its own time base, dt_s x steps */
-    for (uint32_t j = 0; j < p->steps_per_sample; ++j) {
-        float next[WMR_NX_PLANT];
-        const float t = (float)p->steps * p->dt_s;
-        const float *arg[5] = {p->state, u->voltage_v, &t, &p->dt_s, p->parameters};
-        float *res[1] = {next};
-        (void)wmr_plant_rk4(arg, res, 0, 0, 0);
-        memcpy(p->state, next, sizeof next);
-        p->steps++;
-    }
-}
-
-hal_world_t plant_world_hal(plant_world_t *p)
-{
-    return (hal_world_t){p, sense, advance};
+    const float t = (float)p->k * (p->steps * p->dt_s);
+    const float noise[WMR_NX_PLANT] = {0};
+    float reference[WMR_NREF], plant_next[WMR_NX_PLANT], state_next[WMR_NZ];
+    const float *arg[wmr_asmc_period_SZ_ARG] = {&t};
+    float *res[wmr_asmc_period_SZ_RES] = {reference};
+    (void)(p->trajectory ? wmr_reference_eight : wmr_reference_line)(arg, res, 0, 0, 0);
+    /* Sampled mode: the mid and end samples are not read. */
+    const float *inputs[] = {p->plant, p->state, noise, reference, reference, reference,
+                             &t, &p->dt_s, &p->steps, p->controller, p->parameters};
+    memcpy(arg, inputs, sizeof inputs);
+    res[0] = plant_next; res[1] = state_next; res[2] = row; res[3] = truth;
+    const int status = wmr_asmc_period(arg, res, 0, work, 0);
+    memcpy(p->plant, plant_next, sizeof plant_next);
+    memcpy(p->state, state_next, sizeof state_next);
+    p->k++;
+    return status;
 }

@@ -1,25 +1,29 @@
-/* The simulated robot behind hal.h for closed-loop PIL: the generated float
- * plant step wmr_plant_rk4 (the same model as the host simulation), with
- * the voltage held over each control period. */
+/* The closed loop of the PIL: the generated float period wmr_asmc_period
+ * (controller sample, voltage held over the plant's RK4 steps; the same model
+ * Function the host simulation runs) and the generated float reference. */
 #ifndef MCU_PLANT_WORLD_H
 #define MCU_PLANT_WORLD_H
 
 #include <stdint.h>
 
-#include "hal.h"
+#include "closed_loop_format.h"
 #include "wmr_dimensions.h"
 
 typedef struct {
-    float state[WMR_NX_PLANT];             /* x [m], y [m], theta [rad], v [m/s], w [rad/s] */
+    float plant[WMR_NX_PLANT];             /* x [m], y [m], theta [rad], v [m/s], w [rad/s] */
+    float state[WMR_NZ];                   /* controller state z */
+    float controller[WMR_NP_CONTROLLER];   /* what the controller knows */
     float parameters[WMR_NP_PLANT];        /* true robot, motor, disturbance, payload */
     float dt_s;                            /* RK4 step [s] */
-    uint32_t steps_per_sample;             /* RK4 steps per control period */
-    uint32_t steps;                        /* RK4 steps taken; t = steps * dt_s */
+    float steps;                           /* RK4 steps per control period */
+    uint32_t trajectory;                   /* control_trajectory_t: 0 line, 1 eight */
+    uint32_t k;                            /* periods run; t_k = k * (steps * dt_s) */
 } plant_world_t;
 
-void plant_world_init(plant_world_t *p, const float q0[3], const float parameters[WMR_NP_PLANT],
-                      float dt_s, uint32_t steps_per_sample);
-/* A hal_world_t whose ctx is p. */
-hal_world_t plant_world_hal(plant_world_t *p);
+void plant_world_init(plant_world_t *p, const closed_loop_config_t *cfg);
+/* One control period from t_k: the row (WMR_CSV_* order) and truth
+ * (WMR_TRUTH_*) at t_k, then the state moves to t_k+1.  Returns the period
+ * Function's status (0 = ok). */
+int plant_world_period(plant_world_t *p, float row[WMR_NCSV], float truth[WMR_NTRUTH]);
 
 #endif

@@ -16,8 +16,8 @@
 typedef int (*casadi_entry)(const double **arg, double **res, int *iw, double *w, int mem);
 
 /* Work memory of the largest Function the run calls (checked in run.c). */
-#define RUN_WORK 1400
-#define RUN_POINTERS 64
+#define RUN_WORK 4096
+#define RUN_POINTERS 256
 
 typedef struct {
     /* Set by the caller before run_start. */
