@@ -124,8 +124,12 @@ from wmr_asmc.mcu.pil import closed_loop_io
 @pytest.mark.parametrize("trajectory", ["line", "eight"])
 @pytest.mark.parametrize("preset", ["paper", "realistic"])
 def test_closed_loop_on_target_matches_host_double_simulation(trajectory, preset, tmp_path):
-    # The whole loop on the M4F: HAL tick, control task, typed float ASMC,
-    # generated float plant RK4. Compared with sim.simulate in double.
+    # The whole loop on the M4F: HAL tick, the generated float period (ASMC
+    # sample, plant RK4) and metrics. Compared with sim.simulate in double.
+    # The target's metrics are float running sums over 60,001 rows (the
+    # generated wmr_metrics_update, the same sums as the host's in double):
+    # their rounding alone is up to n 2^-24 = 3.6e-3 relative (1.1e-3 measured
+    # on the eight), hence the 4e-3.
     from wmr_asmc.sim.metrics import tracking_metrics
     from wmr_asmc.sim.simulate import simulate
 
@@ -144,7 +148,7 @@ def test_closed_loop_on_target_matches_host_double_simulation(trajectory, preset
     host = simulate(config).table
     want = tracking_metrics(host)
     for name in ("x_e", "y_e", "theta_e", "mse", "chatter"):
-        assert float(kv(text, f"metric_{name}")) == pytest.approx(want[name], rel=1e-3), name
+        assert float(kv(text, f"metric_{name}")) == pytest.approx(want[name], rel=4e-3), name
     assert abs(float(kv(text, "metric_final_error")) - want["final_error"]) \
         <= 0.02 * want["final_error"] + 1e-5
 
@@ -155,7 +159,7 @@ def test_closed_loop_on_target_matches_host_double_simulation(trajectory, preset
 
 
 def test_control_task_host_build_agrees_with_target_and_is_valgrind_clean(tmp_path):
-    # Same control task and generated float C compiled for x86 with hal_host.c.
+    # Same closed loop and generated float C compiled for x86 with hal_host.c.
     proc = subprocess.run(["make", "-C", str(MCU), "-s", "build/host/pil_closed_loop",
                            "build/pil_closed_loop.elf"], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
