@@ -32,6 +32,7 @@ def input_line(scenario: Config, noise: list[float], noise_seed: int) -> str:
         raise ConfigError(f"scenario.trajectory = {trajectory!r}: the C simulator "
                           "has only the generated references \"line\" and \"eight\" "
                           "(use --backend python)")
+    c_simulator.input_text(scenario, noise, noise_seed)  # every other check of a run
     if scenario.sim.control_rate <= 0:
         raise ConfigError("sim.control_rate = 0: campaigns run the sampled controller")
     samples = int(round(scenario.scenario.duration / scenario.sample_period)) + 1

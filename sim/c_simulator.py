@@ -1,4 +1,4 @@
-"""Run a :class:`model.parameters.Config` through the thin C simulator (sim/c/).
+"""Run a :class:`model.parameters.Config` through the C simulator (sim/c/).
 
 Python stays the one validator of configurations: this module flattens a
 validated Config into the C simulator's input file (the two parameter
@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from wmr_asmc.model import names
+from wmr_asmc.model import closed_loop, names
 from wmr_asmc.model.parameters import Config, ConfigError
 from wmr_asmc.sim.simulate import Run
 from wmr_asmc.util.cache import cache_directory
@@ -65,6 +65,8 @@ def _numbers(values) -> str:
 def input_text(config: Config, noise_std=None, noise_seed: int = 0) -> str:
     """The simulator's input file for ``config`` (see sim/c/main.c read_input).
 
+    Also what the batch mode's line checks first (:mod:`campaign.c_runner`).
+
     Parameters
     ----------
     noise_std : sequence of 5 floats, optional
@@ -87,6 +89,10 @@ def input_text(config: Config, noise_std=None, noise_seed: int = 0) -> str:
                           "(control_rate > 0)")
     if not 0 <= int(noise_seed) < 2**64:
         raise ValueError(f"noise_seed = {noise_seed!r}: must be in [0, 2^64)")
+    if config.steps_per_sample > closed_loop.MAX_STEPS:
+        raise ConfigError(f"sim.control_rate = {config.sim.control_rate:g}: "
+                          f"{config.steps_per_sample} plant steps per sample, at most "
+                          f"{closed_loop.MAX_STEPS}")
     samples = int(round(config.scenario.duration / config.sample_period)) + 1
     initial = (list(config.scenario.q0) + [0.0, 0.0] + config.initial_controller_state())
     lines = [

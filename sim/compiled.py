@@ -7,8 +7,9 @@ rows and truth straight into numpy buffers.  CasADi's
 own ``mapaccum`` evaluates the same period interpreted, much slower; the loop
 runs it at the speed of the C simulator.
 
-The shared library is keyed by the SHA-256 of its C source, so a changed
-model never reuses a stale build, and is written to a temporary name and
+The shared library is keyed by the SHA-256 of the model's source files, the
+CasADi version, the trajectory and the loop, so a changed model never reuses
+a stale build and a warm cache builds no Function at all, and is written to a temporary name and
 renamed, so parallel runs never load a half-written file.  Without a C
 compiler (or with ``WMR_ASMC_COMPILE=0``) :func:`rollout` returns None and the
 caller falls back to the interpreted ``mapaccum``.
@@ -17,19 +18,23 @@ caller falls back to the interpreted ``mapaccum``.
 from __future__ import annotations
 
 import ctypes
+import functools
 import hashlib
 import os
 import shutil
 import subprocess
 import tempfile
 from pathlib import Path
+from typing import Callable
 
 import casadi as ca
 import numpy as np
 
+from wmr_asmc import model
+from wmr_asmc.model import names
 from wmr_asmc.util.cache import cache_directory
 
-__all__ = ["Rollout", "rollout"]
+__all__ = ["Rollout", "rollout", "model_fingerprint"]
 
 _LOOP = r"""
 /* The loop over samples: row k is evaluated at state k, with the reference
@@ -97,23 +102,25 @@ class Rollout:
     """``run(plant, state, noise, times, dt, steps, gains, world)
     -> (rows, truth, (plant, state) at the last row, (plant, state) after it)``."""
 
-    def __init__(self, library: Path, period: ca.Function):
+    def __init__(self, library: Path):
         self._library = ctypes.CDLL(str(library))
         self._function = self._library.wmr_rollout
         pointer = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
         self._function.argtypes = ([pointer] * 4 + [ctypes.c_int] + [pointer] * 10)
         self._function.restype = ctypes.c_int
-        self.sizes = [period.numel_in(0), period.numel_in(1), period.numel_out(2),
-                      period.numel_out(3)]
+        self.sizes = [len(names.PLANT_STATE), len(names.CONTROLLER_STATE),
+                      len(names.CSV_COLUMNS), len(names.TRUTH)]
 
-    def run(self, plant, state, noise, times, dt, steps, gains, world):
+    def run(self, plant, state, noise, times, dt, steps, gains, world, rows=None, truth=None):
+        """``rows`` and ``truth`` may be given as C-contiguous (count, size) buffers."""
         def array(values):
             return np.ascontiguousarray(values, dtype=np.float64)
 
         plant_size, state_size, row_size, truth_size = self.sizes
         times = array(times)
         count = len(times)
-        rows, truth = np.empty((count, row_size)), np.empty((count, truth_size))
+        rows = np.empty((count, row_size)) if rows is None else rows
+        truth = np.empty((count, truth_size)) if truth is None else truth
         last = np.empty(plant_size), np.empty(state_size)
         following = np.empty(plant_size), np.empty(state_size)
         status = self._function(
@@ -125,15 +132,60 @@ class Rollout:
         return rows, truth, last, following
 
 
-def rollout(period: ca.Function, reference: ca.Function) -> Rollout | None:
-    """The compiled loop over ``period`` (``wmr_<kind>_period``) sampling ``reference``
-    (``wmr_reference_<name>``), or None without a compiler."""
-    for function in (period, reference):
-        if not function.name().startswith("wmr_"):
-            raise ValueError(f"{function.name()!r} must start with 'wmr_' (a name of our own)")
+@functools.lru_cache(maxsize=1)
+def model_fingerprint() -> str:
+    """SHA-256 of the model's source files and the CasADi version: what every
+    Function the model builds is a function of."""
+    digest = hashlib.sha256(ca.__version__.encode())
+    for path in sorted(Path(model.__file__).resolve().parent.glob("*.py")):
+        digest.update(path.name.encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()
+
+
+def rollout(label: str, build: Callable[[], tuple[ca.Function, ca.Function]]) -> Rollout | None:
+    """The compiled loop over a period Function sampling a reference Function,
+    or None without a compiler.
+
+    ``label`` names what ``build`` returns (controller kind, trajectory and its
+    text); with :func:`model_fingerprint` it keys the cache, so a warm cache
+    loads the library without building or generating anything.  ``build``
+    returns ``(period, reference)``: ``wmr_<kind>_period`` and
+    ``wmr_reference_<name>``, called on a cache miss only.
+    """
     compiler = shutil.which(os.environ.get("CC", "cc"))
     if os.environ.get("WMR_ASMC_COMPILE", "1") == "0" or compiler is None:
         return None
+    flags = ["-O2", "-ffp-contract=off", "-shared", "-fPIC"]
+    key = hashlib.sha256("\0".join([model_fingerprint(), label, _LOOP, " ".join(flags)])
+                         .encode()).hexdigest()[:20]
+    directory = cache_directory()
+    library = directory / f"rollout_{key}.so"
+    if not library.exists():
+        try:
+            directory.mkdir(parents=True, exist_ok=True)
+            handle, temporary = tempfile.mkstemp(dir=directory, suffix=".so.tmp")
+            os.close(handle)
+        except OSError:
+            return None  # an unwritable cache only costs speed
+        source_path = Path(temporary).with_suffix(".c")
+        try:
+            source_path.write_text(_source(*build()))
+            subprocess.run([compiler, *flags, str(source_path), "-o", temporary, "-lm"],
+                           check=True, capture_output=True, text=True)
+            os.replace(temporary, library)
+        except (OSError, subprocess.CalledProcessError):
+            return None
+        finally:
+            source_path.unlink(missing_ok=True)
+            Path(temporary).unlink(missing_ok=True)
+    return Rollout(library)
+
+
+def _source(period: ca.Function, reference: ca.Function) -> str:
+    """C of ``period`` and ``reference`` (CasADi) and the loop around them."""
+    for function in (period, reference):
+        if not function.name().startswith("wmr_"):
+            raise ValueError(f"{function.name()!r} must start with 'wmr_' (a name of our own)")
     with tempfile.TemporaryDirectory() as folder:
         generator = ca.CodeGenerator("period.c", {"with_header": False})
         generator.add(period)
@@ -151,29 +203,4 @@ def rollout(period: ca.Function, reference: ca.Function) -> Rollout | None:
     loop = _LOOP
     for marker, value in sizes.items():
         loop = loop.replace(marker, str(value))
-    source += loop
-    # No fused multiply-add: the compiled loop must give the interpreter's bits
-    # on every architecture (gcc contracts a*b+c by default on aarch64).
-    flags = ["-O2", "-ffp-contract=off", "-shared", "-fPIC"]
-    key = hashlib.sha256((source + " ".join(flags)).encode()).hexdigest()[:20]
-    directory = cache_directory()
-    library = directory / f"rollout_{key}.so"
-    if not library.exists():
-        try:
-            directory.mkdir(parents=True, exist_ok=True)
-            handle, temporary = tempfile.mkstemp(dir=directory, suffix=".so.tmp")
-            os.close(handle)
-        except OSError:
-            return None  # an unwritable cache only costs speed
-        source_path = Path(temporary).with_suffix(".c")
-        try:
-            source_path.write_text(source)
-            subprocess.run([compiler, *flags, str(source_path), "-o", temporary, "-lm"],
-                           check=True, capture_output=True, text=True)
-            os.replace(temporary, library)
-        except (OSError, subprocess.CalledProcessError):
-            return None
-        finally:
-            source_path.unlink(missing_ok=True)
-            Path(temporary).unlink(missing_ok=True)
-    return Rollout(library, period)
+    return source + loop

@@ -26,7 +26,7 @@ import casadi as ca
 import numpy as np
 
 from wmr_asmc.model import closed_loop, names, reference
-from wmr_asmc.model.parameters import Config
+from wmr_asmc.model.parameters import Config, ConfigError
 
 from . import compiled
 
@@ -81,7 +81,10 @@ def _reference(trajectory: str, x_text: str, y_text: str) -> ca.Function:
 
 @functools.lru_cache(maxsize=16)
 def _compiled(kind: str, trajectory: str, x_text: str, y_text: str):
-    return compiled.rollout(period_function(kind), _reference(trajectory, x_text, y_text))
+    label = repr((kind, trajectory, x_text, y_text) if trajectory == "expression"
+                 else (kind, trajectory))
+    return compiled.rollout(label, lambda: (period_function(kind),
+                                            _reference(trajectory, x_text, y_text)))
 
 
 @functools.lru_cache(maxsize=64)
@@ -114,36 +117,37 @@ def rollout(config: Config, noise: np.ndarray | None = None, progress: bool = Fa
     step_dt, per_sample = config.sim.dt, config.steps_per_sample
     steps = float(per_sample) if config.sim.control_rate > 0 else 0.0
     if steps > closed_loop.MAX_STEPS:
-        raise ValueError(f"steps_per_sample = {per_sample}: at most {closed_loop.MAX_STEPS}")
+        raise ConfigError(f"sim.control_rate = {config.sim.control_rate:g}: {per_sample} plant "
+                          f"steps per sample, at most {closed_loop.MAX_STEPS}")
     runner = _compiled(kind, config.scenario.trajectory, config.reference.x, config.reference.y)
     gains = np.asarray(config.controller_vector(), dtype=float)
     world = np.asarray(config.plant_vector(), dtype=float)
     plant = np.concatenate([np.asarray(config.scenario.q0, float), [0.0, 0.0]])
     state = np.asarray(config.initial_controller_state(), dtype=float)
     last = (plant, state)
-    rows, truths, done = [], [], 0
+    data = np.empty((samples, len(names.CSV_COLUMNS)))
+    truth = np.empty((samples, len(names.TRUTH)))
+    done = 0
     while done < samples:
         count = min(chunk, samples - done)
         times = np.arange(done, done + count, dtype=float) * (per_sample * step_dt)
         chunk_noise = (np.zeros((count, len(names.PLANT_STATE))) if noise is None
                        else np.asarray(noise[done:done + count], dtype=float))
         if runner is not None:
-            chunk_rows, chunk_truth, last, (plant, state) = runner.run(
-                plant, state, chunk_noise, times, step_dt, steps, gains, world)
+            _, _, last, (plant, state) = runner.run(
+                plant, state, chunk_noise, times, step_dt, steps, gains, world,
+                data[done:done + count], truth[done:done + count])
         else:
-            chunk_rows, chunk_truth, last, (plant, state) = _interpreted(
-                kind, count, plant, state, chunk_noise, *_references(config, times), times,
-                step_dt, steps, gains, world)
-        rows.append(chunk_rows)
-        truths.append(chunk_truth)
+            data[done:done + count], truth[done:done + count], last, (plant, state) = \
+                _interpreted(kind, count, plant, state, chunk_noise,
+                             *_references(config, times), times, step_dt, steps, gains, world)
         done += count
         if progress:
             print(f"\r  simulated {done * period:8.2f} / {config.scenario.duration:g} s",
                   end="" if done < samples else "\n", file=sys.stderr, flush=True)
-    data = np.vstack(rows)
     heading = names.CSV_COLUMNS.index("theta_r")
     data[:, heading] = continuous_heading(data[:, heading])
-    return data, np.vstack(truths), last[0], last[1]
+    return data, truth, last[0], last[1]
 
 
 @functools.lru_cache(maxsize=16)
