@@ -178,12 +178,18 @@ def _python_scores(config: Config, jobs: list[tuple[RunSample, str]]) -> list[di
     return [scores_of(*_python_run(config, sample, controller)) for sample, controller in jobs]
 
 
+def _table_scores(config: Config, jobs: list[tuple[RunSample, str]]) -> list[dict[str, float]]:
+    return [scores_of(*c_run(config, sample, controller)) for sample, controller in jobs]
+
+
 #: Simulators a campaign can run on, by the name ``--backend`` takes:
 #: name -> (numbers of many runs, per-sample series of one run).
 #: "c" is the C simulator's batch mode (its series, for replays and plots,
-#: come from its single-run mode); "python" is the CasADi rollout of the
-#: same period Function.
-BACKENDS = {"c": (_c_scores, c_series), "python": (_python_scores, python_series)}
+#: come from its single-run mode); "c-table" scores the single-run mode's
+#: rows by the metrics Functions in CasADi (slower, the cross-check);
+#: "python" is the CasADi rollout of the same period Function.
+BACKENDS = {"c": (_c_scores, c_series), "c-table": (_table_scores, c_series),
+            "python": (_python_scores, python_series)}
 #: The simulator behind every campaign run unless told otherwise (one line).
 BACKEND = "c"
 

@@ -225,8 +225,8 @@ def test_campaign_batch_c_simulator_equals_metrics_of_its_single_runs():
     jobs = [(sampling.draw(nominal, i, seed), kind)
             for i, seed in enumerate(sampling.run_seeds(21, 3)) for kind in ("smc", "asmc")]
     fast = backend.run_many(nominal, jobs, "c")
-    for (sample, kind), mine in zip(jobs, fast):
+    table = backend.run_many(nominal, jobs, "c-table")
+    for (sample, kind), mine, theirs in zip(jobs, fast, table):
         assert sample.position_noise > 0
-        theirs = backend.scores_of(*backend.c_run(nominal, sample, kind))
         for name in backend.METRIC_COLUMNS:
             assert mine[name] == theirs[name] or (np.isnan(mine[name]) and np.isnan(theirs[name])), (kind, name)
