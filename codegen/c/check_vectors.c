@@ -16,7 +16,9 @@
 #endif
 typedef WMR_REAL real;
 
-#define CAPACITY 512
+/* Room for the largest Function (the closed-loop period's nested calls). */
+#define CAPACITY 4096
+#define POINTERS 256
 
 typedef int (*entry_function)(const real **, real **, int *, real *, int);
 typedef int (*work_function)(int *, int *, int *, int *);
@@ -60,10 +62,10 @@ static int dense_column(const int *sparsity, int size)
 
 static int check(const test_case *c, double tolerance)
 {
-    real inputs[CAPACITY], outputs[CAPACITY], w[CAPACITY];
-    int iw[CAPACITY];
-    const real *arg[64];
-    real *res[64];
+    static real inputs[CAPACITY], outputs[CAPACITY], w[CAPACITY];
+    static int iw[CAPACITY];
+    static const real *arg[POINTERS];
+    static real *res[POINTERS];
     int sz_arg, sz_res, sz_iw, sz_w, row, i, offset, failures = 0;
     double worst = 0;
     if (c->real_size() != (int)sizeof(real) || c->n_in() != c->inputs || c->n_out() != c->outputs) {
@@ -71,7 +73,7 @@ static int check(const test_case *c, double tolerance)
         return 1;
     }
     c->work(&sz_arg, &sz_res, &sz_iw, &sz_w);
-    if (sz_arg > 64 || sz_res > 64 || sz_iw > CAPACITY || sz_w > CAPACITY ||
+    if (sz_arg > POINTERS || sz_res > POINTERS || sz_iw > CAPACITY || sz_w > CAPACITY ||
         c->width_in > CAPACITY || c->width_out > CAPACITY) {
         printf("%s FAIL: work sizes exceed the test's buffers\n", c->name);
         return 1;
