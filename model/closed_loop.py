@@ -51,7 +51,8 @@ The second pass exists for ``max_lyapunov`` alone: V2 needs Gamma*_i =
 max_k |delta_i(t_k)|, the smallest bound for which the hypothesis of (40)
 holds on the run, known only at its end; the runner stores the seven numbers
 of :data:`model.names.LYAPUNOV_SAMPLE` per row and replays them.  Sums are
-plain running sums in row order (so C, Python and firmware agree bit for bit).
+plain running sums in row order, so the C simulator and CasADi agree bit for
+bit (the firmware runs the same sums in float).
 
 ``wmr_lyapunov(tracking_error, surface, gamma, gamma_star,
 controller_parameters, adaptive) -> (v1, v2, v)``: V1 (34), V2 (35) (without
