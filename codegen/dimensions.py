@@ -1,6 +1,6 @@
-"""``generated/wmr_dimensions.h``: sizes and index enums from :mod:`model.names`.
+"""``generated/wmr_dimensions.h``: sizes and index enums of the vectors of :mod:`model.table`.
 
-C and Python read the same lists, so an index can only disagree if someone
+C and Python read the same vectors, so an index can only disagree if someone
 edits the generated header by hand, which ``python -m codegen --check`` finds.
 """
 
@@ -13,32 +13,26 @@ from .render import banner, render
 
 __all__ = ["GROUPS", "enum_name", "dimensions_header", "banner_text"]
 
-#: (size macro, enum prefix, list in model.names, what) for every ordered list the C uses.
+#: (size macro, enum prefix, vector name in model.names, what) for every vector the C uses.
 GROUPS = [
-    ("WMR_NPOSE", "WMR_POSE", "POSE", "posture q = [x, y, theta] (2) [m, m, rad]"),
-    ("WMR_NVELOCITY", "WMR_VELOCITY", "VELOCITY", "body velocities p = [v, w] [m/s, rad/s]"),
-    ("WMR_NX_PLANT", "WMR_PLANT_STATE", "PLANT_STATE", "plant state: pose then velocities"),
-    ("WMR_NREF", "WMR_REFERENCE", "REFERENCE",
-     "one reference sample (x_r, y_r [m], theta_r [rad], v_r [m/s], w_r [rad/s], "
-     "v_r_dot [m/s^2], w_r_dot [rad/s^2])"),
-    ("WMR_NQE", "WMR_TRACKING_ERROR", "TRACKING_ERROR",
-     "tracking error in the robot frame (5) [m, m, rad]"),
-    ("WMR_NWHEELS", "WMR_WHEEL", "WHEELS", "per-wheel vectors: right then left"),
-    ("WMR_NZ", "WMR_CONTROLLER_STATE", "CONTROLLER_STATE",
-     "controller state z: integral of e_c (14) [m, rad], Gamma_hat (30) [m/s^2, rad/s^2]"),
-    ("WMR_NP_CONTROLLER", "WMR_CONTROLLER_PARAMETER", "CONTROLLER_PARAMETERS",
-     "controller parameters (units: model/names.py)"),
-    ("WMR_NP_PLANT", "WMR_PLANT_PARAMETER", "PLANT_PARAMETERS",
-     "plant parameters (units: model/names.py)"),
-    ("WMR_NP_MOTOR", "WMR_MOTOR_PARAMETER", "MOTOR_PARAMETERS", "motor constants of (48)"),
-    ("WMR_NCSV", "WMR_CSV", "CSV_COLUMNS", "simulation CSV columns (spec section 8)"),
-    ("WMR_NTRUTH", "WMR_TRUTH", "TRUTH",
-     "per period beyond the row: true error, delta (25), integral, saturated"),
-    ("WMR_NLYAPUNOV_SAMPLE", "WMR_LYAPUNOV_SAMPLE", "LYAPUNOV_SAMPLE",
-     "per row, what the second metrics pass (max V) reads"),
-    ("WMR_NMETRICS_ACCUMULATOR", "WMR_METRICS_ACCUMULATOR", "METRICS_ACCUMULATOR",
-     "running state of the metrics over a run"),
-    ("WMR_NMETRICS", "WMR_METRIC", "METRICS", "the metrics of a run (wmr_metrics_final)"),
+    (size, prefix, list_name, names.VECTORS[list_name].doc)
+    for size, prefix, list_name in (
+        ("WMR_NPOSE", "WMR_POSE", "POSE"),
+        ("WMR_NVELOCITY", "WMR_VELOCITY", "VELOCITY"),
+        ("WMR_NX_PLANT", "WMR_PLANT_STATE", "PLANT_STATE"),
+        ("WMR_NREF", "WMR_REFERENCE", "REFERENCE"),
+        ("WMR_NQE", "WMR_TRACKING_ERROR", "TRACKING_ERROR"),
+        ("WMR_NWHEELS", "WMR_WHEEL", "WHEELS"),
+        ("WMR_NZ", "WMR_CONTROLLER_STATE", "CONTROLLER_STATE"),
+        ("WMR_NP_CONTROLLER", "WMR_CONTROLLER_PARAMETER", "CONTROLLER_PARAMETERS"),
+        ("WMR_NP_PLANT", "WMR_PLANT_PARAMETER", "PLANT_PARAMETERS"),
+        ("WMR_NP_MOTOR", "WMR_MOTOR_PARAMETER", "MOTOR_PARAMETERS"),
+        ("WMR_NCSV", "WMR_CSV", "CSV_COLUMNS"),
+        ("WMR_NTRUTH", "WMR_TRUTH", "TRUTH"),
+        ("WMR_NLYAPUNOV_SAMPLE", "WMR_LYAPUNOV_SAMPLE", "LYAPUNOV_SAMPLE"),
+        ("WMR_NMETRICS_ACCUMULATOR", "WMR_METRICS_ACCUMULATOR", "METRICS_ACCUMULATOR"),
+        ("WMR_NMETRICS", "WMR_METRIC", "METRICS"),
+    )
 ]
 
 
@@ -53,8 +47,6 @@ def dimensions_header() -> str:
     for size, prefix, list_name, what in GROUPS:
         entries = getattr(names, list_name)
         comments = descriptions.list_comments(list_name)
-        if list_name == "CONTROLLER_STATE":
-            comments = descriptions.CONTROLLER_STATE
         groups.append({"size": size, "prefix": prefix, "list_name": list_name, "what": what,
                        "entries": [{"name": enum_name(prefix, entry), "comment": comments.get(entry)}
                                    for entry in entries]})
@@ -64,4 +56,4 @@ def dimensions_header() -> str:
 
 def banner_text() -> str:
     return banner("sizes and index enums of every ordered vector of the model",
-                  ["Model source: the name lists of model/names.py (precision independent)"])
+                  ["Model source: the vectors of model/table.py (precision independent)"])
