@@ -94,11 +94,16 @@ def _period_symbols():
 
 
 def _pose(state):
-    return state[names.PLANT_STATE.index("x"):len(names.POSE)]
+    return state[names.PLANT_STATE.group("pose")]
 
 
 def _velocity(state):
-    return state[len(names.POSE):len(names.PLANT_STATE)]
+    return state[names.PLANT_STATE.group("velocity")]
+
+
+def _pose_and_velocity(accumulator):
+    """The plant state at the front of the hold's accumulator."""
+    return accumulator[0:_HOLD[0]]
 
 
 def nominal_world(controller_parameters) -> ca.SX:
@@ -124,7 +129,7 @@ def _row(t, plant_state, controller_state, reference_sample, law) -> ca.SX:
 
 def _truth(t, plant_state, controller_state, reference_sample, law, gains, world) -> ca.SX:
     """The :data:`model.names.TRUTH` entries of one sample."""
-    error = functions.tracking_error()(_pose(plant_state), reference_sample[0:len(names.POSE)])
+    error = functions.tracking_error()(_pose(plant_state), reference_sample[names.REFERENCE.group("pose")])
     true_rate = functions.plant_ode()(plant_state, law["voltage"], t, world)[0]
     believed_rate = functions.plant_ode()(plant_state, law["voltage"], t, nominal_world(gains))[0]
     delta = _velocity(true_rate) - _velocity(believed_rate)
@@ -166,7 +171,8 @@ def _sample(kind: str) -> ca.Function:
                        _MERGED)
 
 
-#: The hold's accumulator: plant state, step counter j, then what every step reads.
+#: Sizes in the hold's accumulator: plant state, step counter j, then what every
+#: step reads (voltage, t, dt, plant parameters).
 _HOLD = (len(names.PLANT_STATE), 1, len(names.WHEELS), 1, 1, len(names.PLANT_PARAMETERS))
 
 
@@ -211,7 +217,7 @@ def period(kind: str) -> ca.Function:
     voltage, state_next, row, truth = _sample(kind)(*inputs)
     accumulator = _hold()(steps, ca.vertcat(plant_state, 0, voltage, t, dt, world))
     sampled = ca.Function(f"wmr_{kind}_period_sampled", inputs,
-                          [accumulator[0:len(names.PLANT_STATE)], state_next, row, truth],
+                          [_pose_and_velocity(accumulator), state_next, row, truth],
                           _PERIOD_INPUTS, _PERIOD_OUTPUTS)
     mode = ca.Function.conditional(f"wmr_{kind}_period_mode", [_continuous(kind)], sampled)
     outputs = mode(steps > 0, *inputs)
