@@ -27,7 +27,7 @@ extern "C" {
  * Recompute it from a generated tree with
  *   python -c "from wmr_asmc.codegen import tree, version; print(version.model_hash_of_tree(tree.GENERATED))"
  */
-#define WMR_ASMC_MODEL_HASH "c210c78f6a38cffaea43a0b1ded8168d25834c89fa7930b26d8f02b92789b808"
+#define WMR_ASMC_MODEL_HASH "61b2755722ed2ec92bc14f7a4c0be421cf3a8abfa5f413446ca9c652da7c96ff"
 
 #ifdef __cplusplus
 } /* extern "C" */

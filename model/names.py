@@ -9,9 +9,10 @@ the simulation's CSV columns are derived from them.  Reordering an entry is
 an ABI change of the generated C.
 """
 
-from .table import (CONTROLLER_PARAMETERS, CONTROLLER_STATE, CSV_COLUMNS, MOTOR_PARAMETERS,
-                    PLANT_PARAMETERS, PLANT_STATE, POSE, REFERENCE, TRACKING_ERROR, VECTORS,
-                    VELOCITY, WHEELS)
+from .table import (CONTROLLER_PARAMETERS, CONTROLLER_STATE, CSV_COLUMNS, LYAPUNOV_SAMPLE,
+                    METRICS, METRICS_ACCUMULATOR, MOTOR_PARAMETERS, PLANT_PARAMETERS,
+                    PLANT_STATE, POSE, REFERENCE, TRACKING_ERROR, TRUTH, VECTORS, VELOCITY,
+                    WHEELS)
 
 __all__ = [
     "PLANT_STATE",
@@ -25,5 +26,9 @@ __all__ = [
     "PLANT_PARAMETERS",
     "MOTOR_PARAMETERS",
     "CSV_COLUMNS",
+    "TRUTH",
+    "LYAPUNOV_SAMPLE",
+    "METRICS_ACCUMULATOR",
+    "METRICS",
     "VECTORS",
 ]
