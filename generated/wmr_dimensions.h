@@ -159,8 +159,87 @@ enum wmr_csv_index {
     WMR_CSV_VOLT_L = 23, /* left motor voltage [V] */
 };
 
+/* model.names.TRUTH: per period beyond the row: true error, delta (25), integral, saturated */
+#define WMR_NTRUTH 8
+enum wmr_truth_index {
+    WMR_TRUTH_X_E = 0, /* true along-track error of the plant (not of the measurement) [m] */
+    WMR_TRUTH_Y_E = 1, /* true cross-track error [m] */
+    WMR_TRUTH_THETA_E = 2, /* true heading error, unwrapped [rad] */
+    WMR_TRUTH_DELTA_1 = 3, /* lumped uncertainty delta (25), forward: v_dot_true - E_nominal tau [m/s^2] */
+    WMR_TRUTH_DELTA_2 = 4, /* lumped uncertainty delta (25), turn [rad/s^2] */
+    WMR_TRUTH_INTEGRAL_V = 5, /* integral of e_v at the sample [m] */
+    WMR_TRUTH_INTEGRAL_W = 6, /* integral of e_w at the sample [rad] */
+    WMR_TRUTH_SATURATED = 7, /* 1 if a voltage was clipped this sample, else 0 [-] */
+};
+
+/* model.names.LYAPUNOV_SAMPLE: per row, what the second metrics pass (max V with the run's Gamma*) reads */
+#define WMR_NLYAPUNOV_SAMPLE 7
+enum wmr_lyapunov_sample_index {
+    WMR_LYAPUNOV_SAMPLE_X_E = 0, /* true along-track error [m] */
+    WMR_LYAPUNOV_SAMPLE_Y_E = 1, /* true cross-track error [m] */
+    WMR_LYAPUNOV_SAMPLE_THETA_E = 2, /* true heading error, wrapped to (-pi, pi] [rad] */
+    WMR_LYAPUNOV_SAMPLE_S1 = 3, /* sliding surface s (14), forward [m/s] */
+    WMR_LYAPUNOV_SAMPLE_S2 = 4, /* sliding surface s (14), turn [rad/s] */
+    WMR_LYAPUNOV_SAMPLE_GAMMA1 = 5, /* Gamma_hat_1 (30); SMC: K1 [m/s^2] */
+    WMR_LYAPUNOV_SAMPLE_GAMMA2 = 6, /* Gamma_hat_2 (30); SMC: K2 [rad/s^2] */
+};
+
+/* model.names.METRICS_ACCUMULATOR: running state of the metrics over a run */
+#define WMR_NMETRICS_ACCUMULATOR 25
+enum wmr_metrics_accumulator_index {
+    WMR_METRICS_ACCUMULATOR_SAMPLES = 0, /* rows so far [-] */
+    WMR_METRICS_ACCUMULATOR_FIRST_T = 1, /* time of the first row [s] */
+    WMR_METRICS_ACCUMULATOR_LAST_T = 2, /* time of the latest row [s] */
+    WMR_METRICS_ACCUMULATOR_SUM_ABS_X_E = 3, /* running sum of |x_e| [m] */
+    WMR_METRICS_ACCUMULATOR_SUM_ABS_Y_E = 4, /* running sum of |y_e| [m] */
+    WMR_METRICS_ACCUMULATOR_SUM_ABS_THETA_E = 5, /* running sum of |theta_e| [rad] */
+    WMR_METRICS_ACCUMULATOR_SUM_ERROR_NORM = 6, /* running sum of sqrt(x_e^2 + y_e^2 + theta_e^2) [-] */
+    WMR_METRICS_ACCUMULATOR_SUM_SPEED_ERROR = 7, /* running sum of |v_r - v| [m/s] */
+    WMR_METRICS_ACCUMULATOR_TORQUE_VARIATION = 8, /* running total variation of both torques [N m] */
+    WMR_METRICS_ACCUMULATOR_VOLTAGE_VARIATION = 9, /* running total variation of both voltages [V] */
+    WMR_METRICS_ACCUMULATOR_PREVIOUS_TAU_R = 10, /* right torque of the latest row [N m] */
+    WMR_METRICS_ACCUMULATOR_PREVIOUS_TAU_L = 11, /* left torque of the latest row [N m] */
+    WMR_METRICS_ACCUMULATOR_PREVIOUS_VOLT_R = 12, /* right voltage of the latest row [V] */
+    WMR_METRICS_ACCUMULATOR_PREVIOUS_VOLT_L = 13, /* left voltage of the latest row [V] */
+    WMR_METRICS_ACCUMULATOR_FINAL_ERROR = 14, /* error norm of the latest row [-] */
+    WMR_METRICS_ACCUMULATOR_FINAL_POSITION_ERROR = 15, /* max position error in the final window [m] */
+    WMR_METRICS_ACCUMULATOR_FINAL_HEADING_ERROR = 16, /* max |theta_e| in the final window [rad] */
+    WMR_METRICS_ACCUMULATOR_GAMMA_STAR_1 = 17, /* max |delta_1| so far [m/s^2] */
+    WMR_METRICS_ACCUMULATOR_GAMMA_STAR_2 = 18, /* max |delta_2| so far [rad/s^2] */
+    WMR_METRICS_ACCUMULATOR_MAX_GAMMA = 19, /* max Gamma_hat_i so far (SMC: K) [-] */
+    WMR_METRICS_ACCUMULATOR_MAX_INTEGRAL = 20, /* max |integral of e_c| so far [-] */
+    WMR_METRICS_ACCUMULATOR_SATURATED_SAMPLES = 21, /* rows with a clipped voltage [-] */
+    WMR_METRICS_ACCUMULATOR_MAX_LYAPUNOV = 22, /* max V (second pass) [-] */
+    WMR_METRICS_ACCUMULATOR_FINITE = 23, /* 1 while every checked value stayed finite, else 0 [-] */
+    WMR_METRICS_ACCUMULATOR_SUM_ERROR_SQUARE = 24, /* running sum of x_e^2 + y_e^2 + theta_e^2 [-] */
+};
+
+/* model.names.METRICS: the metrics of a run (wmr_metrics_final) */
+#define WMR_NMETRICS 17
+enum wmr_metric_index {
+    WMR_METRIC_X_E = 0, /* mean |x_e|, Table 1 [m] */
+    WMR_METRIC_Y_E = 1, /* mean |y_e|, Table 1 [m] */
+    WMR_METRIC_THETA_E = 2, /* mean |theta_e|, Table 1 [rad] */
+    WMR_METRIC_MSE = 3, /* the paper's MSE (51), mean sqrt(x_e^2 + y_e^2 + theta_e^2) [-] */
+    WMR_METRIC_CHATTER = 4, /* the paper's chatter, mean |v_r - v| [m/s] */
+    WMR_METRIC_TORQUE_VARIATION = 5, /* total variation of both torques per second [N m/s] */
+    WMR_METRIC_VOLTAGE_VARIATION = 6, /* total variation of both voltages per second [V/s] */
+    WMR_METRIC_FINAL_ERROR = 7, /* sqrt(x_e^2 + y_e^2 + theta_e^2) at the last row [-] */
+    WMR_METRIC_FINAL_POSITION_ERROR = 8, /* max sqrt(x_e^2 + y_e^2) in the final window [m] */
+    WMR_METRIC_FINAL_HEADING_ERROR = 9, /* max |theta_e| in the final window [rad] */
+    WMR_METRIC_MAX_LYAPUNOV = 10, /* max V = V1 + V2 (33)-(35) with the run's Gamma* [-] */
+    WMR_METRIC_MAX_GAMMA = 11, /* max Gamma_hat_i (SMC: K) [-] */
+    WMR_METRIC_GAMMA_STAR_1 = 12, /* Gamma*_1 = max |delta_1| [m/s^2] */
+    WMR_METRIC_GAMMA_STAR_2 = 13, /* Gamma*_2 = max |delta_2| [rad/s^2] */
+    WMR_METRIC_MAX_INTEGRAL = 14, /* max |integral of e_c| [-] */
+    WMR_METRIC_SATURATED_FRACTION = 15, /* fraction of rows with a clipped voltage [-] */
+    WMR_METRIC_RMS = 16, /* sqrt(mean(x_e^2 + y_e^2 + theta_e^2)): the root mean square the paper's MSE column might also mean [-] */
+};
+
 /* The CSV header row, columns in WMR_CSV_* order. */
 #define WMR_CSV_HEADER "t,x,y,theta,v,w,x_r,y_r,theta_r,v_r,w_r,x_e,y_e,theta_e,e_v,e_w,s1,s2,gamma1,gamma2,tau_r,tau_l,volt_r,volt_l"
+/* The metric names, in WMR_METRIC_* order, as an initializer list. */
+#define WMR_METRIC_NAMES "x_e", "y_e", "theta_e", "mse", "chatter", "torque_variation", "voltage_variation", "final_error", "final_position_error", "final_heading_error", "max_lyapunov", "max_gamma", "gamma_star_1", "gamma_star_2", "max_integral", "saturated_fraction", "rms"
 
 #ifdef __cplusplus
 } /* extern "C" */

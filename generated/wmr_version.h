@@ -27,7 +27,7 @@ extern "C" {
  * Recompute it from a generated tree with
  *   python -c "from wmr_asmc.codegen import tree, version; print(version.model_hash_of_tree(tree.GENERATED))"
  */
-#define WMR_ASMC_MODEL_HASH "c54c99fdffde976639d0749c099fae8ad983483c74344c3e8651f30ceb664c45"
+#define WMR_ASMC_MODEL_HASH "447c2102f33424ce7d7d5d37edc23e60c58df7ab2ef1cef37971c2ff73065049"
 
 #ifdef __cplusplus
 } /* extern "C" */

@@ -27,7 +27,8 @@ __all__ = ["PRESET_NAMES", "CONTROLLERS", "ADAPTIVE_LAWS", "TRAJECTORIES", "SECT
            "POSE_LIMIT", "VELOCITY_LIMIT", "ACCELERATION_LIMIT", "STATE_LIMIT", "PARAMETER_LIMIT",
            "POSE", "VELOCITY", "PLANT_STATE", "REFERENCE", "TRACKING_ERROR", "WHEELS",
            "CONTROLLER_STATE", "CONTROLLER_PARAMETERS", "PLANT_PARAMETERS",
-           "MOTOR_PARAMETERS", "CSV_COLUMNS", "VECTORS"]
+           "MOTOR_PARAMETERS", "CSV_COLUMNS", "TRUTH", "LYAPUNOV_SAMPLE",
+           "METRICS_ACCUMULATOR", "METRICS", "VECTORS"]
 
 #: Presets, the first is the default (``preset`` key of a TOML file).
 PRESET_NAMES = ("paper", "realistic")
@@ -351,7 +352,83 @@ CSV_COLUMNS = Vector("CSV_COLUMNS", (
     Element("volt_l", "V", "left motor voltage"),
 ), "simulation CSV columns (public contract, this order)")
 
+# -- the closed loop's per-period and metrics vectors (model/closed_loop.py) --
+
+TRUTH = Vector("TRUTH", (
+    Element("x_e", "m", "true along-track error of the plant (not of the measurement)"),
+    Element("y_e", "m", "true cross-track error"),
+    Element("theta_e", "rad", "true heading error, unwrapped"),
+    Element("delta_1", "m/s^2", "lumped uncertainty delta (25), forward: v_dot_true - E_nominal tau"),
+    Element("delta_2", "rad/s^2", "lumped uncertainty delta (25), turn"),
+    Element("integral_v", "m", "integral of e_v at the sample"),
+    Element("integral_w", "rad", "integral of e_w at the sample"),
+    Element("saturated", "-", "1 if a voltage was clipped this sample, else 0"),
+), "per period beyond the row: true error, delta (25), integral, saturated",
+    {"error": ("x_e", "theta_e"), "delta": ("delta_1", "delta_2"),
+     "integral": ("integral_v", "integral_w")})
+
+LYAPUNOV_SAMPLE = Vector("LYAPUNOV_SAMPLE", (
+    Element("x_e", "m", "true along-track error"),
+    Element("y_e", "m", "true cross-track error"),
+    Element("theta_e", "rad", "true heading error, wrapped to (-pi, pi]"),
+    Element("s1", "m/s", "sliding surface s (14), forward"),
+    Element("s2", "rad/s", "sliding surface s (14), turn"),
+    Element("gamma1", "m/s^2", "Gamma_hat_1 (30); SMC: K1"),
+    Element("gamma2", "rad/s^2", "Gamma_hat_2 (30); SMC: K2"),
+), "per row, what the second metrics pass (max V with the run's Gamma*) reads",
+    {"error": ("x_e", "theta_e"), "surface": ("s1", "s2"), "gamma": ("gamma1", "gamma2")})
+
+METRICS_ACCUMULATOR = Vector("METRICS_ACCUMULATOR", (
+    Element("samples", "-", "rows so far"),
+    Element("first_t", "s", "time of the first row"),
+    Element("last_t", "s", "time of the latest row"),
+    Element("sum_abs_x_e", "m", "running sum of |x_e|"),
+    Element("sum_abs_y_e", "m", "running sum of |y_e|"),
+    Element("sum_abs_theta_e", "rad", "running sum of |theta_e|"),
+    Element("sum_error_norm", "-", "running sum of sqrt(x_e^2 + y_e^2 + theta_e^2)"),
+    Element("sum_speed_error", "m/s", "running sum of |v_r - v|"),
+    Element("torque_variation", "N m", "running total variation of both torques"),
+    Element("voltage_variation", "V", "running total variation of both voltages"),
+    Element("previous_tau_r", "N m", "right torque of the latest row"),
+    Element("previous_tau_l", "N m", "left torque of the latest row"),
+    Element("previous_volt_r", "V", "right voltage of the latest row"),
+    Element("previous_volt_l", "V", "left voltage of the latest row"),
+    Element("final_error", "-", "error norm of the latest row"),
+    Element("final_position_error", "m", "max position error in the final window"),
+    Element("final_heading_error", "rad", "max |theta_e| in the final window"),
+    Element("gamma_star_1", "m/s^2", "max |delta_1| so far"),
+    Element("gamma_star_2", "rad/s^2", "max |delta_2| so far"),
+    Element("max_gamma", "-", "max Gamma_hat_i so far (SMC: K)"),
+    Element("max_integral", "-", "max |integral of e_c| so far"),
+    Element("saturated_samples", "-", "rows with a clipped voltage"),
+    Element("max_lyapunov", "-", "max V (second pass)"),
+    Element("finite", "-", "1 while every checked value stayed finite, else 0"),
+    Element("sum_error_square", "-", "running sum of x_e^2 + y_e^2 + theta_e^2"),
+), "running state of the metrics over a run")
+
+METRICS = Vector("METRICS", (
+    Element("x_e", "m", "mean |x_e|, Table 1"),
+    Element("y_e", "m", "mean |y_e|, Table 1"),
+    Element("theta_e", "rad", "mean |theta_e|, Table 1"),
+    Element("mse", "-", "the paper's MSE (51), mean sqrt(x_e^2 + y_e^2 + theta_e^2)"),
+    Element("chatter", "m/s", "the paper's chatter, mean |v_r - v|"),
+    Element("torque_variation", "N m/s", "total variation of both torques per second"),
+    Element("voltage_variation", "V/s", "total variation of both voltages per second"),
+    Element("final_error", "-", "sqrt(x_e^2 + y_e^2 + theta_e^2) at the last row"),
+    Element("final_position_error", "m", "max sqrt(x_e^2 + y_e^2) in the final window"),
+    Element("final_heading_error", "rad", "max |theta_e| in the final window"),
+    Element("max_lyapunov", "-", "max V = V1 + V2 (33)-(35) with the run's Gamma*"),
+    Element("max_gamma", "-", "max Gamma_hat_i (SMC: K)"),
+    Element("gamma_star_1", "m/s^2", "Gamma*_1 = max |delta_1|"),
+    Element("gamma_star_2", "rad/s^2", "Gamma*_2 = max |delta_2|"),
+    Element("max_integral", "-", "max |integral of e_c|"),
+    Element("saturated_fraction", "-", "fraction of rows with a clipped voltage"),
+    Element("rms", "-", "sqrt(mean(x_e^2 + y_e^2 + theta_e^2)): the root mean square the "
+            "paper's MSE column might also mean"),
+), "the metrics of a run (wmr_metrics_final)")
+
 #: Every vector by its name in :mod:`model.names`.
 VECTORS = {vector.label: vector for vector in (
     POSE, VELOCITY, PLANT_STATE, REFERENCE, TRACKING_ERROR, WHEELS, CONTROLLER_STATE,
-    CONTROLLER_PARAMETERS, PLANT_PARAMETERS, MOTOR_PARAMETERS, CSV_COLUMNS)}
+    CONTROLLER_PARAMETERS, PLANT_PARAMETERS, MOTOR_PARAMETERS, CSV_COLUMNS, TRUTH,
+    LYAPUNOV_SAMPLE, METRICS_ACCUMULATOR, METRICS)}
