@@ -27,7 +27,7 @@ extern "C" {
  * Recompute it from a generated tree with
  *   python -c "from wmr_asmc.codegen import tree, version; print(version.model_hash_of_tree(tree.GENERATED))"
  */
-#define WMR_ASMC_MODEL_HASH "447c2102f33424ce7d7d5d37edc23e60c58df7ab2ef1cef37971c2ff73065049"
+#define WMR_ASMC_MODEL_HASH "4e98d261198ffb709a115ec1fdc9bcd9a56bad191a50e689674599a00384c4b7"
 
 #ifdef __cplusplus
 } /* extern "C" */

@@ -82,9 +82,10 @@ def adaptive_rate(surface, switching, gamma, p) -> ca.SX:
     """
     rho = ca.vertcat(p["rho_1"], p["rho_2"])
     magnitude = ca.fabs(surface)
-    growth = ca.if_else(magnitude > p["dead_zone"], surface * switching, 0)
-    leak = (p["sigma"] + p["e_modification"] * magnitude) * gamma
-    return rho * (growth - leak)
+    # (30) in the same operation order as ever, so the paper's law stays bit-identical.
+    growth = ca.if_else(magnitude > p["dead_zone"], rho * surface * switching, 0)
+    leak = rho * (p["sigma"] + p["e_modification"] * magnitude) * gamma
+    return growth - leak
 
 
 def _hold_below(rate, value, limit):

@@ -6,8 +6,10 @@ and metrics Functions.  What must hold, and why where it is not the bits:
 
 * simulate CSVs (line, eight, payload, eight-realistic, both controllers):
   bit-identical (sha256 of the file);
-* the 40-run sweep's runs.csv: bit-identical (the same bytes);
-* ``check --json``: identical verdicts and values;
+* the 40-run sweep's runs.csv: bit-identical in the recorded columns (the
+  same bytes; later columns extend it);
+* ``check --json``: the same verdicts and worst values for every claim whose
+  objective is unchanged (theorem1 leads with its s = 0 point since);
 * the metrics of simulate and Table 1: within 1e-12 relative (+1e-15
   absolute).  They were numpy means (pairwise summation) of theta_e wrapped
   by mod(theta_e + pi, 2 pi) - pi; they are now the running sums of
@@ -59,7 +61,8 @@ def test_same_numbers_simulate_csv_and_metrics(case, tmp_path):
         assert lines[1 + int(index)] == text, f"{case}: row {index}"
     assert hashlib.sha256(raw).hexdigest() == recorded["sha256"]
     values = metrics.tracking_metrics(run.table)
-    assert set(values) == set(recorded["metrics"])
+    # Metrics are extended (rms), never renamed: every recorded one is still there.
+    assert set(recorded["metrics"]) <= set(values)
     for name, number in recorded["metrics"].items():
         assert _close(values[name], number), f"{case}: {name} {values[name]!r} vs {number!r}"
 
@@ -74,7 +77,7 @@ def test_same_numbers_table1(preset):
         case = (row["trajectory"], row["controller"])
         assert row["paper"] == table1.PAPER_TABLE1[case]
         values = metrics.tracking_metrics(runs[case].table)
-        assert set(values) == set(row["metrics"])
+        assert set(row["metrics"]) <= set(values)
         for name, number in row["metrics"].items():
             assert _close(values[name], number), (case, name, values[name], number)
 
@@ -84,11 +87,35 @@ def test_same_numbers_sweep_runs_csv(tmp_path):
     with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
         assert main(["sweep", "--config", str(config), "--runs", "40", "--seed", "7",
                      "--out", str(tmp_path), "--quiet"]) == 0
-    assert (tmp_path / "runs.csv").read_bytes() == (BEFORE / "sweep40_runs.csv").read_bytes()
+    # Columns are extended (rms at the end), never renamed: the recorded columns
+    # are a prefix of every line, byte for byte.
+    new = (tmp_path / "runs.csv").read_text().splitlines()
+    old = (BEFORE / "sweep40_runs.csv").read_text().splitlines()
+    assert len(new) == len(old)
+    width = len(old[0].split(","))
+    for line, recorded in zip(new, old):
+        assert ",".join(line.split(",")[:width]) == recorded
 
 
 def test_same_numbers_check_json():
     output = io.StringIO()
     with contextlib.redirect_stdout(output):
         main(["check", "--json"])
-    assert json.loads(output.getvalue()) == json.loads((BEFORE / "check.json").read_text())
+    results = {r["claim"]: r for r in json.loads(output.getvalue())}
+    recorded = {r["claim"]: r for r in json.loads((BEFORE / "check.json").read_text())}
+    # Claims and fields are extended, never renamed.  The claims whose
+    # objective is unchanged keep their verdicts and worst values (a PASS may
+    # have become PROVED); theorem1 now leads with the s = 0 point, whose
+    # value the recorded run gave under holds_under.on_surface_s_zero.
+    assert set(recorded) <= set(results)
+    for name, old in recorded.items():
+        new = results[name]
+        assert set(old) - {"holds_under", "margin"} <= set(new), name
+        if name == "theorem1":
+            assert new["verdict"] == "FAIL"
+            assert _close(new["worst_value"],
+                          old["holds_under"]["on_surface_s_zero"]["worst_value"])
+            continue
+        assert new["verdict"] in ((old["verdict"], "PROVED") if old["verdict"] == "PASS"
+                                  else (old["verdict"],)), name
+        assert _close(new["worst_value"], old["worst_value"]), name
