@@ -23,7 +23,8 @@ from wmr_asmc.model import config, controller, functions, names
 
 from .render import render
 
-__all__ = ["SEED", "RANDOM_ROWS", "FLOAT_TOLERANCE", "DOUBLE_TOLERANCE", "error_ratio",
+__all__ = ["SEED", "RANDOM_ROWS", "FLOAT_TOLERANCE", "PERIOD_FLOAT_TOLERANCE", "float_tolerance",
+           "DOUBLE_TOLERANCE", "error_ratio",
            "golden_rows", "vectors_header"]
 
 #: Seed of every random row (byte-reproducible output).
@@ -33,6 +34,17 @@ RANDOM_ROWS = 12
 #: Mixed criterion: |c - g| <= tolerance * max(|g|, 1).
 DOUBLE_TOLERANCE = 1e-12
 FLOAT_TOLERANCE = 1e-5
+#: The float build of a closed-loop period chains up to 10 RK4 sub-steps of up
+#: to 10 ms (the rows' ``steps`` and ``dt``), and its truth output delta of (25)
+#: is the difference of the true and the nominal acceleration, operands tens of
+#: times the result: about 10 x 50 float roundings (2^-24) per element, so the
+#: float criterion of the period Functions is 1e-4 (measured 1.7e-5 relative).
+PERIOD_FLOAT_TOLERANCE = 1e-4
+
+
+def float_tolerance(name: str) -> float:
+    """The float build's tolerance of Function ``name``."""
+    return PERIOD_FLOAT_TOLERANCE if name.endswith("_period") else FLOAT_TOLERANCE
 
 
 def error_ratio(computed, golden) -> float:
@@ -234,6 +246,7 @@ def vectors_header(built: dict[str, ca.Function]) -> str:
         rows = golden_rows(function)
         tables.append({
             "name": name,
+            "float_tolerance": _number(float_tolerance(name)),
             "sizes_in": [function.numel_in(i) for i in range(function.n_in())],
             "sizes_out": [function.numel_out(i) for i in range(function.n_out())],
             "inputs": [", ".join(_number(v) for v in np.concatenate(row[0])) for row in rows],

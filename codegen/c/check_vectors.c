@@ -4,7 +4,7 @@
  * Build with -DWMR_REAL=double or -DWMR_REAL=float and the generated/<precision>/
  * sources; exit status 0 when every element meets
  * |c - g| <= tol * max(|g|, 1), tol = WMR_TV_DOUBLE_TOLERANCE or
- * WMR_TV_FLOAT_TOLERANCE.  One line per Function: name, rows, largest error
+ * the Function's WMR_TV_<name>_FLOAT_TOLERANCE.  One line per Function: name, rows, largest error
  * ratio |c - g| / (tol * max(|g|, 1)) (<= 1 passes). */
 #include <math.h>
 #include <stdio.h>
@@ -41,6 +41,7 @@ typedef struct {
     work_function work;
     sparsity_function sparsity_in, sparsity_out;
     count_function n_in, n_out, real_size;
+    double float_tolerance;
     int rows, inputs, outputs, width_in, width_out;
     const int *sizes_in, *sizes_out;
     const double *golden_in, *golden_out;
@@ -48,7 +49,8 @@ typedef struct {
 
 #define CASE(name)                                                                        \
     {#name, name, name##_work, name##_sparsity_in, name##_sparsity_out, name##_n_in,      \
-     name##_n_out, name##_casadi_real_size, WMR_TV_##name##_ROWS, WMR_TV_##name##_N_IN,   \
+     name##_n_out, name##_casadi_real_size, WMR_TV_##name##_FLOAT_TOLERANCE,              \
+     WMR_TV_##name##_ROWS, WMR_TV_##name##_N_IN,   \
      WMR_TV_##name##_N_OUT, WMR_TV_##name##_WIDTH_IN, WMR_TV_##name##_WIDTH_OUT,          \
      wmr_tv_##name##_sizes_in, wmr_tv_##name##_sizes_out, &wmr_tv_##name##_in[0][0],      \
      &wmr_tv_##name##_out[0][0]},
@@ -126,14 +128,14 @@ static int check(const test_case *c, double tolerance)
 
 int main(void)
 {
-    const double tolerance = sizeof(real) == sizeof(float) ? WMR_TV_FLOAT_TOLERANCE
-                                                           : WMR_TV_DOUBLE_TOLERANCE;
     unsigned index;
     int failed = 0;
     for (index = 0; index < sizeof cases / sizeof cases[0]; ++index) {
-        failed += check(&cases[index], tolerance);
+        failed += check(&cases[index], sizeof(real) == sizeof(float)
+                                           ? cases[index].float_tolerance
+                                           : WMR_TV_DOUBLE_TOLERANCE);
     }
-    printf("%s: %d of %u functions failed (tolerance %g)\n", failed ? "FAIL" : "PASS", failed,
-           (unsigned)(sizeof cases / sizeof cases[0]), tolerance);
+    printf("%s: %d of %u functions failed\n", failed ? "FAIL" : "PASS", failed,
+           (unsigned)(sizeof cases / sizeof cases[0]));
     return failed ? 1 : 0;
 }
