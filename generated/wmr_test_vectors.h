@@ -13,7 +13,8 @@ extern "C" {
 /* Seed 20260214, 12 random rows per Function (inputs rounded to
  * float32 values), then edge-case rows for the controller Functions.
  * Criterion: |c - g| <= tol * max(|g|, 1) per element,
- * tol = 1e-12 (double build), 1e-05 (float build). */
+ * tol = 1e-12 (double build), 1e-05 (float build; a Function's
+ * own WMR_TV_<name>_FLOAT_TOLERANCE where it differs: codegen/vectors.py says why). */
 #define WMR_TV_DOUBLE_TOLERANCE 1e-12
 #define WMR_TV_FLOAT_TOLERANCE 1e-05
 
@@ -45,6 +46,7 @@ extern "C" {
 
 /* wmr_kinematics: 12 rows */
 #define WMR_TV_wmr_kinematics_ROWS 12
+#define WMR_TV_wmr_kinematics_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_kinematics_N_IN 2
 #define WMR_TV_wmr_kinematics_N_OUT 1
 #define WMR_TV_wmr_kinematics_WIDTH_IN 5
@@ -82,6 +84,7 @@ static const double wmr_tv_wmr_kinematics_out[12][3] = {
 
 /* wmr_wheel_speeds: 12 rows */
 #define WMR_TV_wmr_wheel_speeds_ROWS 12
+#define WMR_TV_wmr_wheel_speeds_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_wheel_speeds_N_IN 3
 #define WMR_TV_wmr_wheel_speeds_N_OUT 1
 #define WMR_TV_wmr_wheel_speeds_WIDTH_IN 4
@@ -119,6 +122,7 @@ static const double wmr_tv_wmr_wheel_speeds_out[12][2] = {
 
 /* wmr_motor_voltage: 12 rows */
 #define WMR_TV_wmr_motor_voltage_ROWS 12
+#define WMR_TV_wmr_motor_voltage_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_motor_voltage_N_IN 3
 #define WMR_TV_wmr_motor_voltage_N_OUT 1
 #define WMR_TV_wmr_motor_voltage_WIDTH_IN 8
@@ -156,6 +160,7 @@ static const double wmr_tv_wmr_motor_voltage_out[12][2] = {
 
 /* wmr_motor_torque: 12 rows */
 #define WMR_TV_wmr_motor_torque_ROWS 12
+#define WMR_TV_wmr_motor_torque_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_motor_torque_N_IN 4
 #define WMR_TV_wmr_motor_torque_N_OUT 1
 #define WMR_TV_wmr_motor_torque_WIDTH_IN 9
@@ -193,6 +198,7 @@ static const double wmr_tv_wmr_motor_torque_out[12][2] = {
 
 /* wmr_plant_ode: 12 rows */
 #define WMR_TV_wmr_plant_ode_ROWS 12
+#define WMR_TV_wmr_plant_ode_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_plant_ode_N_IN 4
 #define WMR_TV_wmr_plant_ode_N_OUT 2
 #define WMR_TV_wmr_plant_ode_WIDTH_IN 20
@@ -230,6 +236,7 @@ static const double wmr_tv_wmr_plant_ode_out[12][7] = {
 
 /* wmr_plant_rk4: 12 rows */
 #define WMR_TV_wmr_plant_rk4_ROWS 12
+#define WMR_TV_wmr_plant_rk4_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_plant_rk4_N_IN 5
 #define WMR_TV_wmr_plant_rk4_N_OUT 1
 #define WMR_TV_wmr_plant_rk4_WIDTH_IN 21
@@ -267,6 +274,7 @@ static const double wmr_tv_wmr_plant_rk4_out[12][5] = {
 
 /* wmr_tracking_error: 12 rows */
 #define WMR_TV_wmr_tracking_error_ROWS 12
+#define WMR_TV_wmr_tracking_error_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_tracking_error_N_IN 2
 #define WMR_TV_wmr_tracking_error_N_OUT 1
 #define WMR_TV_wmr_tracking_error_WIDTH_IN 6
@@ -304,6 +312,7 @@ static const double wmr_tv_wmr_tracking_error_out[12][3] = {
 
 /* wmr_error_dynamics: 12 rows */
 #define WMR_TV_wmr_error_dynamics_ROWS 12
+#define WMR_TV_wmr_error_dynamics_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_error_dynamics_N_IN 4
 #define WMR_TV_wmr_error_dynamics_N_OUT 1
 #define WMR_TV_wmr_error_dynamics_WIDTH_IN 10
@@ -341,6 +350,7 @@ static const double wmr_tv_wmr_error_dynamics_out[12][3] = {
 
 /* wmr_reference_line: 12 rows */
 #define WMR_TV_wmr_reference_line_ROWS 12
+#define WMR_TV_wmr_reference_line_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_reference_line_N_IN 1
 #define WMR_TV_wmr_reference_line_N_OUT 1
 #define WMR_TV_wmr_reference_line_WIDTH_IN 1
@@ -378,6 +388,7 @@ static const double wmr_tv_wmr_reference_line_out[12][7] = {
 
 /* wmr_reference_eight: 12 rows */
 #define WMR_TV_wmr_reference_eight_ROWS 12
+#define WMR_TV_wmr_reference_eight_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_reference_eight_N_IN 1
 #define WMR_TV_wmr_reference_eight_N_OUT 1
 #define WMR_TV_wmr_reference_eight_WIDTH_IN 1
@@ -415,6 +426,7 @@ static const double wmr_tv_wmr_reference_eight_out[12][7] = {
 
 /* wmr_smc_law: 36 rows */
 #define WMR_TV_wmr_smc_law_ROWS 36
+#define WMR_TV_wmr_smc_law_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_smc_law_N_IN 5
 #define WMR_TV_wmr_smc_law_N_OUT 7
 #define WMR_TV_wmr_smc_law_WIDTH_IN 44
@@ -500,6 +512,7 @@ static const double wmr_tv_wmr_smc_law_out[36][16] = {
 
 /* wmr_smc_step: 36 rows */
 #define WMR_TV_wmr_smc_step_ROWS 36
+#define WMR_TV_wmr_smc_step_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_smc_step_N_IN 5
 #define WMR_TV_wmr_smc_step_N_OUT 7
 #define WMR_TV_wmr_smc_step_WIDTH_IN 44
@@ -585,6 +598,7 @@ static const double wmr_tv_wmr_smc_step_out[36][16] = {
 
 /* wmr_smc_closed_loop_rk4: 36 rows */
 #define WMR_TV_wmr_smc_closed_loop_rk4_ROWS 36
+#define WMR_TV_wmr_smc_closed_loop_rk4_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_smc_closed_loop_rk4_N_IN 9
 #define WMR_TV_wmr_smc_closed_loop_rk4_N_OUT 2
 #define WMR_TV_wmr_smc_closed_loop_rk4_WIDTH_IN 72
@@ -670,6 +684,7 @@ static const double wmr_tv_wmr_smc_closed_loop_rk4_out[36][9] = {
 
 /* wmr_asmc_law: 36 rows */
 #define WMR_TV_wmr_asmc_law_ROWS 36
+#define WMR_TV_wmr_asmc_law_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_asmc_law_N_IN 5
 #define WMR_TV_wmr_asmc_law_N_OUT 7
 #define WMR_TV_wmr_asmc_law_WIDTH_IN 44
@@ -755,6 +770,7 @@ static const double wmr_tv_wmr_asmc_law_out[36][16] = {
 
 /* wmr_asmc_step: 36 rows */
 #define WMR_TV_wmr_asmc_step_ROWS 36
+#define WMR_TV_wmr_asmc_step_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_asmc_step_N_IN 5
 #define WMR_TV_wmr_asmc_step_N_OUT 7
 #define WMR_TV_wmr_asmc_step_WIDTH_IN 44
@@ -840,6 +856,7 @@ static const double wmr_tv_wmr_asmc_step_out[36][16] = {
 
 /* wmr_asmc_closed_loop_rk4: 36 rows */
 #define WMR_TV_wmr_asmc_closed_loop_rk4_ROWS 36
+#define WMR_TV_wmr_asmc_closed_loop_rk4_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_asmc_closed_loop_rk4_N_IN 9
 #define WMR_TV_wmr_asmc_closed_loop_rk4_N_OUT 2
 #define WMR_TV_wmr_asmc_closed_loop_rk4_WIDTH_IN 72
@@ -925,6 +942,7 @@ static const double wmr_tv_wmr_asmc_closed_loop_rk4_out[36][9] = {
 
 /* wmr_smc_period: 12 rows */
 #define WMR_TV_wmr_smc_period_ROWS 12
+#define WMR_TV_wmr_smc_period_FLOAT_TOLERANCE 0.0001
 #define WMR_TV_wmr_smc_period_N_IN 11
 #define WMR_TV_wmr_smc_period_N_OUT 4
 #define WMR_TV_wmr_smc_period_WIDTH_IN 78
@@ -962,6 +980,7 @@ static const double wmr_tv_wmr_smc_period_out[12][41] = {
 
 /* wmr_asmc_period: 12 rows */
 #define WMR_TV_wmr_asmc_period_ROWS 12
+#define WMR_TV_wmr_asmc_period_FLOAT_TOLERANCE 0.0001
 #define WMR_TV_wmr_asmc_period_N_IN 11
 #define WMR_TV_wmr_asmc_period_N_OUT 4
 #define WMR_TV_wmr_asmc_period_WIDTH_IN 78
@@ -999,6 +1018,7 @@ static const double wmr_tv_wmr_asmc_period_out[12][41] = {
 
 /* wmr_lyapunov: 12 rows */
 #define WMR_TV_wmr_lyapunov_ROWS 12
+#define WMR_TV_wmr_lyapunov_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_lyapunov_N_IN 6
 #define WMR_TV_wmr_lyapunov_N_OUT 3
 #define WMR_TV_wmr_lyapunov_WIDTH_IN 38
@@ -1036,6 +1056,7 @@ static const double wmr_tv_wmr_lyapunov_out[12][3] = {
 
 /* wmr_metrics_update: 12 rows */
 #define WMR_TV_wmr_metrics_update_ROWS 12
+#define WMR_TV_wmr_metrics_update_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_metrics_update_N_IN 6
 #define WMR_TV_wmr_metrics_update_N_OUT 2
 #define WMR_TV_wmr_metrics_update_WIDTH_IN 87
@@ -1073,6 +1094,7 @@ static const double wmr_tv_wmr_metrics_update_out[12][32] = {
 
 /* wmr_metrics_lyapunov: 12 rows */
 #define WMR_TV_wmr_metrics_lyapunov_ROWS 12
+#define WMR_TV_wmr_metrics_lyapunov_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_metrics_lyapunov_N_IN 4
 #define WMR_TV_wmr_metrics_lyapunov_N_OUT 1
 #define WMR_TV_wmr_metrics_lyapunov_WIDTH_IN 61
@@ -1110,6 +1132,7 @@ static const double wmr_tv_wmr_metrics_lyapunov_out[12][25] = {
 
 /* wmr_metrics_final: 12 rows */
 #define WMR_TV_wmr_metrics_final_ROWS 12
+#define WMR_TV_wmr_metrics_final_FLOAT_TOLERANCE 1e-05
 #define WMR_TV_wmr_metrics_final_N_IN 1
 #define WMR_TV_wmr_metrics_final_N_OUT 1
 #define WMR_TV_wmr_metrics_final_WIDTH_IN 25
