@@ -68,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _warn_about_sampling(config: Config) -> None:
     """Warn when the controller rate is too slow for the gains (stability checks)."""
-    from wmr_asmc.stability.sampled_data import control_rate_warning
+    from wmr_asmc.model.sampling import control_rate_warning
 
     message = control_rate_warning(config)
     if message:

@@ -24,6 +24,7 @@ import casadi as ca
 from wmr_asmc.model import closed_loop, controller, names, plant, robot, tracking
 from wmr_asmc.model.entries import join
 from wmr_asmc.model.parameters import Config
+from wmr_asmc.model.sampling import claim_parameters
 from wmr_asmc.model.symbols import unpack
 
 __all__ = ["VARIABLES", "JOINT_STATE", "Model", "build", "joint_state", "candidate_v1",
@@ -105,14 +106,6 @@ class Model:
         """``name(xi, gamma_star) -> value``."""
         return ca.Function(name, [self.xi, self.gamma_star], [expression],
                            ["xi", "gamma_star"], ["value"])
-
-
-def claim_parameters(config: Config) -> list[float]:
-    """Controller parameters of the checks: the configured ones, without the
-    voltage limit (the paper's claims assume an unsaturated actuator)."""
-    values = dict(zip(names.CONTROLLER_PARAMETERS, config.controller_vector()))
-    values["voltage_limit"] = 0.0
-    return [values[n] for n in names.CONTROLLER_PARAMETERS]
 
 
 def world_parameters(config: Config, mass_scale: float, inertia_scale: float) -> list[float]:
