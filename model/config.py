@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from .parameters import (CONTROLLERS, TRAJECTORIES, Adaptive, Config, ConfigError,
+from .parameters import (CONTROLLERS, ENGINES, TRAJECTORIES, Adaptive, Config, ConfigError,
                          Kinematic, Motor, Plant, Reference, Robot, Safety, Scenario,
                          Simulation, Sliding)
 
@@ -24,7 +24,7 @@ __all__ = ["PRESETS", "SCENARIOS", "load", "from_mapping", "from_toml", "scenari
 class Field:
     """How one key is checked: its kind and the allowed interval."""
 
-    kind: str                   # "real", "bool", "text", "choice", "pair", "triple"
+    kind: str                   # "real", "integer", "bool", "text", "choice", "pair", "triple"
     low: float = -math.inf
     high: float = math.inf
     low_open: bool = False      # True: value must be > low, else >= low
@@ -40,7 +40,8 @@ class Field:
             return "one of " + ", ".join(f'"{c}"' for c in self.choices)
         low = "(" if self.low_open else "["
         interval = f"{low}{self.low:g}, {self.high:g}]".replace("inf]", "inf)")
-        count = {"pair": "2 numbers each in ", "triple": "3 numbers each in "}.get(self.kind, "a number in ")
+        count = {"pair": "2 numbers each in ", "triple": "3 numbers each in ",
+                 "integer": "a whole number in "}.get(self.kind, "a number in ")
         return count + interval + (f" {self.unit}" if self.unit else "")
 
     def check(self, key: str, value: Any) -> Any:
@@ -57,6 +58,11 @@ class Field:
             if not isinstance(value, (list, tuple)) or len(value) != size:
                 raise ConfigError(f"{key} = {value!r}: must be {self.describe()}")
             return tuple(self._number(key, item) for item in value)
+        if self.kind == "integer":
+            if isinstance(value, bool) or not isinstance(value, int) \
+                    or not self.low <= value <= self.high:
+                raise ConfigError(f"{key} = {value!r}: must be {self.describe()}")
+            return value
         return self._number(key, value)
 
     def _number(self, key: str, value: Any) -> float:
@@ -110,6 +116,22 @@ SCHEMA: dict[str, tuple[type, dict[str, Field]]] = {
     "plant": (Plant, {
         "mass_scale": Field("real", **POSITIVE, high=100.0),
         "inertia_scale": Field("real", **POSITIVE, high=100.0),
+        "engine": Field("choice", choices=ENGINES),
+        "friction": Field("real", **POSITIVE, high=100.0),
+        "casters": Field("integer", low=1, high=2),
+        "wheel_mass": Field("real", **POSITIVE, high=1e3, unit="kg"),
+        "patch": Field("bool"),
+        "patch_friction": Field("real", **POSITIVE, high=100.0),
+        "patch_x": Field("pair", low=-1e6, high=1e6, unit="m"),
+        "patch_y": Field("pair", low=-1e6, high=1e6, unit="m"),
+        "bump": Field("bool"),
+        "bump_height": Field("real", **POSITIVE, high=1.0, unit="m"),
+        "bump_x": Field("real", low=-1e6, high=1e6, unit="m"),
+        "payload_offset": Field("real", low=-10.0, high=10.0, unit="m"),
+        "position_noise": Field("real", **NONNEGATIVE, high=10.0, unit="m"),
+        "heading_noise": Field("real", **NONNEGATIVE, high=10.0, unit="rad"),
+        "velocity_noise": Field("real", **NONNEGATIVE, high=100.0, unit="m/s, rad/s"),
+        "noise_seed": Field("integer", low=0, high=2**63 - 1),
     }),
     "reference": (Reference, {
         "x": Field("text"),
@@ -180,7 +202,18 @@ SCENARIOS: dict[str, dict[str, dict[str, Any]]] = {
     "line-undisturbed": {"scenario": {"trajectory": "line", "disturbance": False}},
     "eight-undisturbed": {"scenario": {"trajectory": "eight", "disturbance": False}},
     "eight-realistic": {"preset": "realistic", "scenario": {"trajectory": "eight"}},
+    # Only a physics engine has these: they run on the MuJoCo plant.
+    # (realistic preset: the MuJoCo plant needs bounded motor voltages).
+    "eight-patch": {"preset": "realistic", "plant": {"engine": "mujoco", "patch": True},
+                    "scenario": {"trajectory": "eight"}, "sim": {"control_rate": 1000.0}},
+    "eight-bump": {"preset": "realistic", "plant": {"engine": "mujoco", "bump": True},
+                   "scenario": {"trajectory": "eight"}, "sim": {"control_rate": 1000.0}},
 }
+
+#: Plant keys only the MuJoCo engine reads, with the value that means "off":
+#: set on the model engine they would silently do nothing, so they are errors.
+_MUJOCO_ONLY = {"patch": False, "bump": False, "position_noise": 0.0, "heading_noise": 0.0,
+                "velocity_noise": 0.0}
 
 
 def from_mapping(data: dict[str, Any]) -> Config:
@@ -218,7 +251,20 @@ def from_mapping(data: dict[str, Any]) -> Config:
 
 def _check_consistency(config: Config) -> None:
     """Checks that involve more than one key."""
-    sim = config.sim
+    sim, plant = config.sim, config.plant
+    if plant.engine != "mujoco":
+        for key, off in _MUJOCO_ONLY.items():
+            if getattr(plant, key) != off:
+                raise ConfigError(f"plant.{key} = {getattr(plant, key)!r}: needs "
+                                  'plant.engine = "mujoco" (the model engine has no floor or sensors)')
+    if plant.engine == "mujoco" and config.motor.voltage_limit <= 0:
+        raise ConfigError('motor.voltage_limit = 0: plant.engine = "mujoco" needs bounded motor '
+                          "voltages (unbounded ones ask a physical robot for kN wheel forces "
+                          'and tip it over); set motor.voltage_limit > 0 or preset = "realistic"')
+    for key in ("patch_x", "patch_y"):
+        low, high = getattr(plant, key)
+        if not low < high:
+            raise ConfigError(f"plant.{key} = {[low, high]}: must be [low, high] with low < high")
     if sim.control_rate > 0:
         ratio = (1.0 / sim.control_rate) / sim.dt
         if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:

@@ -28,10 +28,12 @@ __all__ = [
     "Config",
     "TRAJECTORIES",
     "CONTROLLERS",
+    "ENGINES",
 ]
 
 TRAJECTORIES = ("line", "eight", "expression")
 CONTROLLERS = ("smc", "asmc")
+ENGINES = ("model", "mujoco")
 
 
 class ConfigError(ValueError):
@@ -100,10 +102,33 @@ class Safety:
 
 @dataclass(frozen=True)
 class Plant:
-    """The true world, as far as it differs from the nominal model."""
+    """The true world, as far as it differs from the nominal model.
+
+    ``engine`` picks the plant: ``"model"``, the paper's equations (2)-(50)
+    integrated by RK4, or ``"mujoco"``, a rigid-body robot with wheel-ground
+    contact in the MuJoCo physics engine (``wmr_asmc.physics``).  The keys
+    after ``engine`` describe that physical robot and its floor; only the
+    MuJoCo plant reads them.
+    """
 
     mass_scale: float = 1.0     #: true m / nominal m
     inertia_scale: float = 1.0  #: true I / nominal I
+    engine: str = "model"       #: "model" or "mujoco"
+    friction: float = 1.0       #: wheel-ground sliding friction coefficient mu [-]
+    casters: int = 2            #: passive ball casters: 1 (front) or 2 (front and back)
+    wheel_mass: float = 0.2     #: mass of each wheel [kg] (part of m)
+    patch: bool = False         #: low-friction patch on the floor
+    patch_friction: float = 0.1  #: mu on the patch [-]
+    patch_x: tuple[float, float] = (1.5, 3.5)   #: patch extent in x [m]
+    patch_y: tuple[float, float] = (-5.0, 5.0)  #: patch extent in y [m]
+    bump: bool = False          #: a ridge across the floor
+    bump_height: float = 0.01   #: how far the ridge stands out of the floor [m]
+    bump_x: float = -2.5        #: the ridge runs along y at this x [m]
+    payload_offset: float = 0.05  #: payload centre of mass ahead of the axle [m]
+    position_noise: float = 0.0  #: std of the measured x, y [m]
+    heading_noise: float = 0.0   #: std of the measured theta [rad]
+    velocity_noise: float = 0.0  #: std of the measured v [m/s] and w [rad/s]
+    noise_seed: int = 0          #: seed of the measurement noise
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,8 @@
 # Install what wmr-asmc needs on a fresh Debian machine, only what is missing:
 # from Debian, the C compiler, the ARM toolchain, QEMU, clang with its
 # sanitizer and libFuzzer runtimes, valgrind, and Python with venv; then a
-# Python venv .venv with the project and its test/plot/cluster extras.
+# Python venv .venv with the project and its test/plot/cluster/physics extras
+# (physics: MuJoCo, the physical plant of `--plant mujoco`).
 # Safe to run repeatedly.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -37,6 +38,6 @@ fi
 stamp=.venv/.installed
 if [ ! -f "$stamp" ] || [ pyproject.toml -nt "$stamp" ]; then
   .venv/bin/python -m pip install -q --upgrade pip
-  .venv/bin/python -m pip install -q -e ".[test,plot,cluster]"
+  .venv/bin/python -m pip install -q -e ".[test,plot,cluster,physics]"
   touch "$stamp"
 fi

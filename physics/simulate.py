@@ -1,0 +1,263 @@
+"""The shipped controller against the MuJoCo robot: one closed-loop run.
+
+Every controller sample k (period T_s = 1 / sim.control_rate, or sim.dt when
+the rate is 0) the loop
+
+1. measures the pose from the free joint (x, y, yaw of the chassis frame on
+   the axle midpoint) and v, omega in the body frame (the axle midpoint's
+   velocity along the heading, the yaw rate), adds the configured Gaussian
+   noise (``plant.position_noise``, ``heading_noise``, ``velocity_noise``,
+   drawn from ``plant.noise_seed``);
+2. calls the compiled generated controller (:mod:`wmr_asmc.physics.controller`)
+   with that measurement and the reference sample at t_k;
+3. holds its voltages on both motor actuators over the ``steps_per_sample``
+   physics steps of ``sim.dt`` to t_{k+1}, applying the scenario's
+   disturbance as a force m(t) tau_d1 along the heading and a yaw torque
+   I(t) tau_d2 on the chassis, and the payload at its time.
+
+Row k has the columns of :data:`wmr_asmc.model.names.CSV_COLUMNS` at t_k, with
+the true pose, velocities and tracking error (what the robot did; equal to
+the controller's when there is no noise), the controller's own s, e_c,
+Gamma_hat (before its step, as the model's simulation writes them), torques and
+voltages, then :data:`SLIP_COLUMNS`: per wheel, rim speed r omega_w minus the
+ground speed of the wheel's contact point along the heading [m/s] (0 when it
+rolls without slipping; > 0 when it spins faster than it advances).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from wmr_asmc.model import functions, names, reference, robot as equations
+from wmr_asmc.model.parameters import Config
+
+from . import robot
+from .controller import Controller, OUTPUT_FIELDS
+
+__all__ = ["Run", "simulate", "SLIP_COLUMNS", "COLUMNS", "PhysicsDiverged"]
+
+#: Wheel slip per wheel, right then left [m/s].
+SLIP_COLUMNS = ["slip_r", "slip_l"]
+#: The CSV columns of a MuJoCo run: the simulators' own, then the slip.
+COLUMNS = list(names.CSV_COLUMNS) + SLIP_COLUMNS
+_FROM_CONTROLLER = ["e_v", "e_w", "s1", "s2", "gamma1", "gamma2", "tau_r", "tau_l",
+                    "volt_r", "volt_l"]
+
+
+class PhysicsDiverged(RuntimeError):
+    """MuJoCo reported an unstable simulation (non-finite accelerations or state)."""
+
+
+@dataclass
+class Run:
+    """One MuJoCo run: the table of :data:`COLUMNS` and what the controller reported."""
+
+    config: Config
+    data: np.ndarray        #: (samples, len(COLUMNS))
+    statuses: np.ndarray    #: controller status code per sample (0 = OK)
+    saturated: np.ndarray   #: 1 where a voltage was clipped
+    columns: tuple = tuple(COLUMNS)
+
+    @property
+    def table(self) -> dict[str, np.ndarray]:
+        return {name: self.data[:, i] for i, name in enumerate(self.columns)}
+
+
+def _mapped(function: ca.Function, *arguments) -> np.ndarray:
+    """``function`` evaluated column by column over ``arguments`` (one call)."""
+    count = np.shape(arguments[0])[-1]
+    result = function.map(count)(*arguments)
+    return np.asarray(result[0] if isinstance(result, (tuple, list)) else result)
+
+
+def _disturbance(config: Config, times: np.ndarray) -> np.ndarray:
+    """tau_d(t) of the model (robot.disturbance) at ``times``, (2, len(times))."""
+    t = ca.SX.sym("t")
+    scenario = config.scenario
+    amplitude = scenario.disturbance_amplitude if scenario.disturbance else 0.0
+    function = ca.Function("disturbance", [t], [equations.disturbance(
+        t, amplitude, scenario.disturbance_frequency)])
+    return _mapped(function, times.reshape(1, -1))
+
+
+def _noise(config: Config, samples: int) -> np.ndarray:
+    plant = config.plant
+    scale = np.array([plant.position_noise, plant.position_noise, plant.heading_noise,
+                      plant.velocity_noise, plant.velocity_noise])
+    if not scale.any():
+        return np.zeros((samples, 5))
+    return np.random.default_rng(plant.noise_seed).standard_normal((samples, 5)) * scale
+
+
+def _rotation(quaternions: np.ndarray) -> np.ndarray:
+    """Rotation matrices (n, 3, 3) of unit quaternions (n, 4) in MuJoCo's w, x, y, z order."""
+    w, x, y, z = quaternions.T
+    return np.stack([
+        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+    ], -2)
+
+
+def _slip(shape: robot.Layout, positions: np.ndarray, velocities: np.ndarray) -> np.ndarray:
+    """Per wheel r omega_w - (ground speed of its contact point along the heading), (n, 2)."""
+    rotation = _rotation(positions[:, 3:7])
+    linear = velocities[:, 0:3]                                  # world frame
+    angular = np.einsum("nij,nj->ni", rotation, velocities[:, 3:6])  # body -> world
+    heading = rotation[:, :, 0]
+    slips = []
+    for column, side in ((6, -1.0), (7, 1.0)):
+        arm = rotation[:, :, 1] * (side * shape.half_separation)
+        hub = linear + np.cross(angular, arm)
+        slips.append(shape.wheel_radius * velocities[:, column]
+                     - np.einsum("ni,ni->n", hub, heading))
+    return np.column_stack(slips)
+
+
+def simulate(config: Config, progress: bool = False) -> Run:
+    """Run ``config`` on the MuJoCo plant; rows at t_k = k T_s, k = 0 .. N."""
+    import mujoco
+
+    period, per_sample, dt = config.sample_period, config.steps_per_sample, config.sim.dt
+    samples = int(round(config.scenario.duration / period)) + 1
+    times = np.arange(samples, dtype=float) * (per_sample * dt)
+    shape = robot.layout(config)
+    model = mujoco.MjModel.from_xml_string(robot.mjcf(config))
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    chassis = model.body(robot.CHASSIS).id
+    payload_body = model.body(robot.PAYLOAD).id
+    tyres = [model.geom(name).id for name in robot.WHEEL_GEOMS]
+    friction = model.geom_friction
+
+    trajectory = reference.build(config)
+    references = _mapped(trajectory, times.reshape(1, -1)).T      # (samples, 7)
+    step_times = (times[:, None] + dt * np.arange(per_sample)[None, :]).ravel()
+    disturbance = _disturbance(config, step_times).T.reshape(samples, per_sample, 2)
+    noise = _noise(config, samples)
+
+    controller = Controller(config.scenario.controller, config.controller_vector(),
+                            config.initial_controller_state()[2:4])
+    pose, velocity, target, row = (controller.pose, controller.velocity,
+                                   controller.reference, controller.row)
+    step = controller.step
+    qpos, qvel, ctrl = data.qpos, data.qvel, data.ctrl
+    push = data.xfrc_applied[chassis]
+    positions = np.empty((samples, model.nq))
+    velocities = np.empty((samples, model.nv))
+    outputs = np.empty((samples, len(OUTPUT_FIELDS)))
+    statuses = np.empty(samples, dtype=np.int32)
+    plant, scenario = config.plant, config.scenario
+    mass, inertia = shape.total_mass, shape.total_yaw_inertia
+    payload_due = scenario.payload and scenario.payload_factor != 0
+    patch = plant.patch
+    (patch_x0, patch_x1), (patch_y0, patch_y1) = plant.patch_x, plant.patch_y
+    on_patch = [False, False]
+    half = shape.half_separation
+    mj_step, cos, sin, atan2 = mujoco.mj_step, math.cos, math.sin, math.atan2
+
+    for k in range(samples):
+        positions[k] = qpos
+        velocities[k] = qvel
+        qw, qx, qy, qz = qpos[3], qpos[4], qpos[5], qpos[6]
+        yaw = atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
+        c, s = cos(yaw), sin(yaw)
+        # Body-frame velocities: free-joint linear velocity is in the world
+        # frame, angular in the body frame (its world z component is the yaw rate).
+        forward = qvel[0] * c + qvel[1] * s
+        turn = (2 * (qx * qz - qw * qy) * qvel[3] + 2 * (qy * qz + qw * qx) * qvel[4]
+                + (1 - 2 * (qx * qx + qy * qy)) * qvel[5])
+        sensed = noise[k]
+        pose[0], pose[1], pose[2] = qpos[0] + sensed[0], qpos[1] + sensed[1], yaw + sensed[2]
+        velocity[0], velocity[1] = forward + sensed[3], turn + sensed[4]
+        target[:] = references[k]
+        statuses[k] = step()
+        outputs[k] = row
+        if k == samples - 1:
+            break
+        ctrl[0], ctrl[1] = row[2], row[3]
+        if patch:
+            # Each tyre's friction is the floor's under its hub: the patch's or mu.
+            for wheel, side in ((0, -1.0), (1, 1.0)):
+                hub_x, hub_y = qpos[0] - side * half * s, qpos[1] + side * half * c
+                inside = patch_x0 <= hub_x <= patch_x1 and patch_y0 <= hub_y <= patch_y1
+                if inside != on_patch[wheel]:
+                    friction[tyres[wheel], 0] = plant.patch_friction if inside \
+                        else plant.friction
+                    on_patch[wheel] = inside
+        for j in range(per_sample):
+            if payload_due and times[k] + j * dt >= scenario.payload_time:
+                _add_payload(model, payload_body, config)
+                mass *= 1 + scenario.payload_factor
+                inertia *= 1 + scenario.payload_factor
+                payload_due = False
+            if j:
+                qw, qz = qpos[3], qpos[6]
+                yaw = atan2(2 * (qw * qz + qpos[4] * qpos[5]),
+                            1 - 2 * (qpos[5] ** 2 + qz * qz))
+                c, s = cos(yaw), sin(yaw)
+            push_force = mass * disturbance[k, j, 0]
+            push[0], push[1], push[5] = push_force * c, push_force * s, \
+                inertia * disturbance[k, j, 1]
+            mj_step(model, data)
+        if progress and (k % 5000 == 0 or k == samples - 2):
+            print(f"\r  simulated {times[k + 1]:8.2f} / {scenario.duration:g} s (MuJoCo)",
+                  end="" if k < samples - 2 else "\n", file=sys.stderr, flush=True)
+    unstable = [int(data.warning[w].number) for w in (mujoco.mjtWarning.mjWARN_BADQACC,
+                                                      mujoco.mjtWarning.mjWARN_BADQPOS,
+                                                      mujoco.mjtWarning.mjWARN_BADQVEL)]
+    if any(unstable) or not np.all(np.isfinite(positions)):
+        raise PhysicsDiverged("the MuJoCo simulation became unstable (MuJoCo warnings: "
+                              f"bad acceleration {unstable[0]}, position {unstable[1]}, "
+                              f"velocity {unstable[2]}); try a smaller sim.dt")
+    return Run(config=config, data=_table(config, shape, times, references, positions,
+                                           velocities, outputs),
+               statuses=statuses, saturated=outputs[:, OUTPUT_FIELDS.index("saturated")])
+
+
+def _add_payload(model, body: int, config: Config) -> None:
+    """The payload body gets its mass: +payload_factor m at payload_offset ahead,
+    its own yaw inertia making the robot's rise by payload_factor I."""
+    factor, offset = config.scenario.payload_factor, config.plant.payload_offset
+    mass = factor * config.robot.mass * config.plant.mass_scale
+    yaw = factor * config.robot.inertia * config.plant.inertia_scale - mass * offset ** 2
+    if yaw <= 0:
+        raise ValueError(f"plant.payload_offset = {offset:g}: the payload's own yaw inertia "
+                         "would be negative; put it nearer the axle")
+    model.body_mass[body] = mass
+    model.body_inertia[body] = [0.6 * yaw, 0.6 * yaw, yaw]
+
+
+def _table(config, shape, times, references, positions, velocities, outputs) -> np.ndarray:
+    """The CSV table from the recorded states and controller outputs."""
+    rotation = _rotation(positions[:, 3:7])
+    heading = np.unwrap(np.arctan2(rotation[:, 1, 0], rotation[:, 0, 0]))
+    linear = velocities[:, 0:3]
+    forward = linear[:, 0] * np.cos(heading) + linear[:, 1] * np.sin(heading)
+    turn = np.einsum("nj,nj->n", rotation[:, 2, :], velocities[:, 3:6])
+    pose = np.column_stack([positions[:, 0], positions[:, 1], heading])
+    error = _mapped(functions.tracking_error(), pose.T, references[:, 0:3].T).T
+    columns = {"t": times, "x": pose[:, 0], "y": pose[:, 1], "theta": heading,
+               "v": forward, "w": turn,
+               "x_e": error[:, 0], "y_e": error[:, 1],
+               "theta_e": np.arctan2(np.sin(error[:, 2]), np.cos(error[:, 2]))}
+    for index, name in enumerate(names.REFERENCE[0:5]):
+        columns[name] = references[:, index]
+    columns["theta_r"] = _continuous(references[:, 2])
+    for name in _FROM_CONTROLLER:
+        columns[name] = outputs[:, OUTPUT_FIELDS.index(name)]
+    slip = _slip(shape, positions, velocities)
+    columns["slip_r"], columns["slip_l"] = slip[:, 0], slip[:, 1]
+    return np.column_stack([columns[name] for name in COLUMNS])
+
+
+def _continuous(raw: np.ndarray) -> np.ndarray:
+    """theta_r continuous as the other simulators write it (a jump > pi is a turn)."""
+    steps = np.diff(raw)
+    turns = np.where(steps > np.pi, -2 * np.pi, np.where(steps < -np.pi, 2 * np.pi, 0.0))
+    return raw + np.concatenate([[0.0], np.cumsum(turns)])
