@@ -17,7 +17,7 @@ from .parameters import (CONTROLLERS, ENGINES, TRAJECTORIES, Adaptive, Config, C
                          Kinematic, Motor, Plant, Reference, Robot, Safety, Scenario,
                          Simulation, Sliding)
 
-__all__ = ["PRESETS", "SCENARIOS", "load", "from_mapping", "from_toml", "scenario"]
+__all__ = ["PRESETS", "SCENARIOS", "load", "from_mapping", "from_toml", "scenario", "revalidate"]
 
 
 @dataclass(frozen=True)
@@ -245,6 +245,13 @@ def from_mapping(data: dict[str, Any]) -> Config:
                 if key not in user_scenario:
                     checked[key] = default
         config = replace(config, **{section: replace(section_type(), **checked)})
+    _check_consistency(config)
+    return config
+
+
+def revalidate(config: Config) -> Config:
+    """``config`` after the checks that involve several keys (for a Config
+    changed in code, e.g. by a command-line override); raises ConfigError."""
     _check_consistency(config)
     return config
 

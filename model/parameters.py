@@ -118,8 +118,8 @@ class Plant:
     casters: int = 2            #: passive ball casters: 1 (front) or 2 (front and back)
     wheel_mass: float = 0.2     #: mass of each wheel [kg] (part of m)
     patch: bool = False         #: low-friction patch on the floor
-    patch_friction: float = 0.1  #: mu on the patch [-]
-    patch_x: tuple[float, float] = (1.5, 3.5)   #: patch extent in x [m]
+    patch_friction: float = 0.2  #: mu on the patch [-]
+    patch_x: tuple[float, float] = (2.2, 2.8)   #: patch extent in x [m]
     patch_y: tuple[float, float] = (-5.0, 5.0)  #: patch extent in y [m]
     bump: bool = False          #: a ridge across the floor
     bump_height: float = 0.01   #: how far the ridge stands out of the floor [m]

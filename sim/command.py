@@ -8,7 +8,7 @@ from pathlib import Path
 
 from wmr_asmc.model import config as configuration
 from wmr_asmc.model import names
-from wmr_asmc.model.parameters import CONTROLLERS, Config
+from wmr_asmc.model.parameters import CONTROLLERS, ENGINES, Config, ConfigError
 
 from wmr_asmc.util import files as output
 
@@ -25,6 +25,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a named scenario")
     parser.add_argument("--controller", choices=CONTROLLERS,
                         help="override scenario.controller")
+    parser.add_argument("--plant", choices=ENGINES,
+                        help='override plant.engine: "model" (the paper\'s equations) or '
+                             '"mujoco" (a physical robot with contacts in MuJoCo)')
     parser.add_argument("--out", type=Path, required=True, help="output directory")
     parser.add_argument("--plot", action="store_true", help="also write PNG figures")
     parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
@@ -36,24 +39,44 @@ def resolve_config(args: argparse.Namespace) -> Config:
         config = configuration.load(args.config)
         if args.controller:
             config = config.with_values(scenario={"controller": args.controller})
-        return config
-    return configuration.scenario(args.scenario, args.controller)
+    else:
+        config = configuration.scenario(args.scenario, args.controller)
+    if getattr(args, "plant", None) and args.plant != config.plant.engine:
+        # Re-validated: the engines accept different keys.
+        config = configuration.revalidate(config.with_values(plant={"engine": args.plant}))
+    return config
+
+
+def _simulate(args: argparse.Namespace, config: Config):
+    """The run on the config's plant (the CLI supplies the engines, ``args.plants``)."""
+    plants = getattr(args, "plants", None)
+    if plants is None:
+        if config.plant.engine != "model":
+            raise ConfigError(f"plant.engine = {config.plant.engine!r}: run it through the "
+                              "wmr-asmc command line")
+        return simulate(config, progress=not args.quiet)
+    return plants.simulate(config, progress=not args.quiet)
 
 
 def run(args: argparse.Namespace) -> int:
     config = resolve_config(args)
     _warn_about_sampling(config)
-    result = simulate(config, progress=not args.quiet)
+    result = _simulate(args, config)
     stem = f"{config.scenario.trajectory}_{config.scenario.controller}"
     csv_path = args.out / f"{stem}.csv"
-    output.write_csv(csv_path, names.CSV_COLUMNS, result.data)
+    output.write_csv(csv_path, list(result.columns), result.data)
     values = metrics.tracking_metrics(result.table)
     output.write_json(args.out / f"{stem}_metrics.json",
-                      {"scenario": stem, "preset": config.preset, "metrics": values})
+                      {"scenario": stem, "preset": config.preset,
+                       "plant": config.plant.engine, "metrics": values})
     written = [csv_path, args.out / f"{stem}_metrics.json"]
     if args.plot:
-        from . import figures
-        written += figures.write_figures({config.scenario.controller: result}, args.out, stem)
+        runs = {config.scenario.controller: result}
+        if getattr(args, "plants", None) is not None:
+            written += args.plants.write_figures(runs, args.out, stem)
+        else:
+            from . import figures
+            written += figures.write_figures(runs, args.out, stem)
     for path in written:
         print(path)
     return 0

@@ -52,6 +52,11 @@ class Run:
     final_controller_state: np.ndarray  #: (4,)
 
     @property
+    def columns(self) -> tuple[str, ...]:
+        """Names of the columns of :attr:`data` (spec section 8)."""
+        return tuple(names.CSV_COLUMNS)
+
+    @property
     def table(self) -> dict[str, np.ndarray]:
         return {name: self.data[:, i] for i, name in enumerate(names.CSV_COLUMNS)}
 

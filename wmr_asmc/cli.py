@@ -10,6 +10,8 @@ import sys
 
 from wmr_asmc.model.parameters import ConfigError
 
+from . import plants
+
 __all__ = ["main", "VERBS"]
 
 #: verb -> (module, one-line help).  Public contract: verbs are never renamed.
@@ -39,6 +41,8 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"wmr-asmc {verb}: not available: {error}", file=sys.stderr)
                 return 2
             modules[verb].add_arguments(sub)
+            # The verbs simulate through this, which knows every plant engine.
+            sub.set_defaults(plants=plants)
     args = parser.parse_args(argv)
     try:
         return int(modules[args.verb].run(args) or 0)

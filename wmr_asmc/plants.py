@@ -1,0 +1,36 @@
+"""Which plant a run simulates: the model's equations or the MuJoCo robot.
+
+The verbs' own modules (``sim.command``, ``sim.table1``) sit in the sim layer
+beside ``physics`` and so cannot import it; the CLI hands them
+:func:`simulate`, which picks the engine named by ``plant.engine``.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+from wmr_asmc.model.parameters import Config
+
+__all__ = ["simulate", "write_figures", "ENGINE_MODULES"]
+
+#: plant.engine -> the module whose ``simulate(config, progress)`` runs it.
+ENGINE_MODULES = {"model": "wmr_asmc.sim.simulate", "mujoco": "wmr_asmc.physics.simulate"}
+
+
+def simulate(config: Config, progress: bool = False):
+    """Run ``config`` on its plant; the result has ``data``, ``columns`` and ``table``."""
+    module = importlib.import_module(ENGINE_MODULES[config.plant.engine])
+    return module.simulate(config, progress=progress)
+
+
+def write_figures(runs: dict, out, stem: str) -> list:
+    """The figures of the runs' engine: the model's panels for every run, and
+    for MuJoCo runs also the top-down path with the floor and the wheel slip."""
+    from wmr_asmc.sim import figures
+
+    written = figures.write_figures(runs, out, stem)
+    if any(run.config.plant.engine == "mujoco" for run in runs.values()):
+        from wmr_asmc.physics import figures as physics_figures
+
+        written.append(physics_figures.write_path_figure(runs, out, stem))
+    return written
