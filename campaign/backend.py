@@ -308,6 +308,13 @@ def _series_scores(simulate):
     return scores
 
 
+def mujoco_series(config: Config, sample: RunSample, controller: str) -> np.ndarray:
+    """Per-sample rows (:data:`SERIES_COLUMNS`) of one run on the MuJoCo robot."""
+    from .physics_backend import physics_series
+
+    return physics_series(config, sample, controller, SERIES_COLUMNS)
+
+
 #: Simulators a campaign can run on, by the name ``--backend`` takes:
 #: name -> (numbers of many runs, per-sample series of one run).
 #: "c" is the batch C campaign simulator (its series, for replays and plots,
@@ -315,14 +322,19 @@ def _series_scores(simulate):
 #: from the thin simulator's table (slower, the cross-check); "python" is the
 #: CasADi rollout.
 BACKENDS = {"c": (_c_scores, c_series), "c-table": (_series_scores(c_series), c_series),
-            "python": (_series_scores(python_series), python_series)}
+            "python": (_series_scores(python_series), python_series),
+            # The MuJoCo robot instead of the model's plant (sweep --plant mujoco).
+            "mujoco": (_series_scores(mujoco_series), mujoco_series)}
 #: The simulator behind every campaign run unless told otherwise (one line).
 BACKEND = "c"
 
 
 def check(config: Config, backend: str | None = None) -> None:
     """Raise ConfigError now if ``backend`` cannot run ``config`` (before any run)."""
-    if (backend or BACKEND) != "python":
+    if (backend or BACKEND) == "mujoco":
+        from wmr_asmc.model import config as configuration
+        configuration.revalidate(config.with_values(plant={"engine": "mujoco"}))
+    elif (backend or BACKEND) != "python":
         from wmr_asmc.sim import c_simulator
         c_simulator.input_text(config.with_values(sim={"control_rate": 1000.0}))
 

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from wmr_asmc.model import config as configuration
-from wmr_asmc.model.parameters import CONTROLLERS, ConfigError
+from wmr_asmc.model.parameters import CONTROLLERS, ENGINES, ConfigError
 from wmr_asmc.util import files as output
 from wmr_asmc.util.arguments import positive_int
 
@@ -54,6 +54,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--backend", choices=sorted(backend.BACKENDS), default=backend.BACKEND,
                         help="simulator: the generated C simulator (default) or the Python "
                              "rollout (sensor noise drawn differently, so other numbers)")
+    parser.add_argument("--plant", choices=ENGINES, default="model",
+                        help='"mujoco": every run on the MuJoCo robot (contacts, friction, '
+                             'slip; the run\'s sensor noise as its measurement noise) '
+                             "instead of the model's plant; implies --backend mujoco")
     parser.add_argument("--plot", action="store_true",
                         help="also write metric_distributions.png and worst_path.png")
     parser.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
@@ -72,6 +76,10 @@ def run(args: argparse.Namespace) -> int:
     # Everything is validated before anything is written: a bad config leaves
     # an earlier campaign's files as they were.
     config = configuration.load(args.config)
+    if args.plant == "mujoco":
+        args.backend = "mujoco"
+    elif args.backend == "mujoco":
+        args.plant = "mujoco"
     backend.check(config, args.backend)
     if args.replay is not None:
         return _replay(config, args)

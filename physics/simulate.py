@@ -26,6 +26,7 @@ rolls without slipping; > 0 when it spins faster than it advances).
 
 from __future__ import annotations
 
+import collections
 import math
 import sys
 from dataclasses import dataclass
@@ -120,9 +121,28 @@ def _slip(shape: robot.Layout, positions: np.ndarray, velocities: np.ndarray) ->
 
 
 def simulate(config: Config, progress: bool = False) -> Run:
-    """Run ``config`` on the MuJoCo plant; rows at t_k = k T_s, k = 0 .. N."""
+    """Run ``config`` on the MuJoCo plant; rows at t_k = k T_s, k = 0 .. N.
+
+    Raises :class:`PhysicsDiverged` when MuJoCo reports an unstable step.
+    """
     import mujoco
 
+    _collect_warnings(mujoco)
+    return _simulate(mujoco, config, progress, _WARNINGS)
+
+
+#: MuJoCo's recent warning texts (its default handler prints them and writes
+#: MUJOCO_LOG.TXT into the working directory; a run reports them instead).
+_WARNINGS: collections.deque = collections.deque(maxlen=8)
+
+
+def _collect_warnings(mujoco) -> None:
+    """Route MuJoCo's warnings into :data:`_WARNINGS`, unless the program set its own handler."""
+    if mujoco.get_mju_user_warning() is None:
+        mujoco.set_mju_user_warning(_WARNINGS.append)
+
+
+def _simulate(mujoco, config: Config, progress: bool, messages) -> Run:
     period, per_sample, dt = config.sample_period, config.steps_per_sample, config.sim.dt
     samples = int(round(config.scenario.duration / period)) + 1
     times = np.arange(samples, dtype=float) * (per_sample * dt)
@@ -212,9 +232,10 @@ def simulate(config: Config, progress: bool = False) -> Run:
                                                       mujoco.mjtWarning.mjWARN_BADQPOS,
                                                       mujoco.mjtWarning.mjWARN_BADQVEL)]
     if any(unstable) or not np.all(np.isfinite(positions)):
-        raise PhysicsDiverged("the MuJoCo simulation became unstable (MuJoCo warnings: "
-                              f"bad acceleration {unstable[0]}, position {unstable[1]}, "
-                              f"velocity {unstable[2]}); try a smaller sim.dt")
+        said = f": {messages[-1].strip()}" if messages else ""
+        raise PhysicsDiverged("the MuJoCo simulation became unstable (bad acceleration "
+                              f"{unstable[0]}, position {unstable[1]}, velocity {unstable[2]} "
+                              f"times{said})")
     return Run(config=config, data=_table(config, shape, times, references, positions,
                                            velocities, outputs),
                statuses=statuses, saturated=outputs[:, OUTPUT_FIELDS.index("saturated")])
