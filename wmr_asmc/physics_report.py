@@ -1,0 +1,110 @@
+"""``python -m wmr_asmc.physics_report``: the MuJoCo results block of the README.
+
+Table 1 on the MuJoCo robot beside the model's plant (``realistic`` preset,
+controller at 1 kHz, both plants driven by the same compiled controller
+law), then the scenarios only a physics engine has: the low-friction patch
+across the eight and the payload.  Everything in the block is this module's
+output; a test regenerates it and fails when the README differs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from wmr_asmc.model import config as configuration
+from wmr_asmc.sim import metrics, table1
+from wmr_asmc.util.readme_blocks import README, write_block
+
+from . import plants
+
+__all__ = ["main", "block", "scenario_configs", "BLOCK", "PRESET", "SETTLED"]
+
+BLOCK = "mujoco"
+PRESET = "realistic"
+#: Errors are compared from this time on: after the start-up transient (the
+#: saturated realistic robot needs ~15 s to reach the eight), before the
+#: second crossing of the patch (t ~ 24-26 s) and after the payload (10 s) [s].
+SETTLED = 20.0
+
+
+def scenario_configs() -> dict[tuple[str, str, str], object]:
+    """(scenario, controller, plant) -> Config of the patch and payload rows."""
+    configs = {}
+    for controller in ("smc", "asmc"):
+        configs["eight-patch", controller, "mujoco"] = configuration.scenario("eight-patch",
+                                                                              controller)
+    for controller in ("smc", "asmc"):
+        for engine in ("model", "mujoco"):
+            payload = configuration.scenario("payload", controller, preset=PRESET).with_values(
+                sim={"control_rate": table1.PHYSICS_RATE}, plant={"engine": engine})
+            configs["payload", controller, engine] = configuration.revalidate(payload)
+    return configs
+
+
+def _after(table: dict, column: np.ndarray) -> np.ndarray:
+    return column[table["t"] >= SETTLED]
+
+
+def _scenario_row(name: str, controller: str, engine: str, run) -> str:
+    table = run.table
+    values = metrics.tracking_metrics(table)
+    error = np.hypot(table["x_e"], table["y_e"])
+    torque = np.abs(table["tau_r"]) + np.abs(table["tau_l"])
+    if "slip_r" in table:
+        slip = np.maximum(np.abs(table["slip_r"]), np.abs(table["slip_l"]))
+        slip_text = f"{_after(table, slip).max():.2g}"
+    else:
+        slip_text = "–"
+    label = {"mujoco": "MuJoCo", "model": "wmr-asmc"}[engine]
+    return (f"| {name} | {controller.upper()} | {label} | {values['mse']:.4f} | "
+            f"{_after(table, error).max():.4f} | {values['final_error']:.2e} | "
+            f"{_after(table, torque).mean() / 2:.4f} | {slip_text} |")
+
+
+def block(progress: bool = False, simulate=plants.simulate) -> str:
+    """The README block's text (runs every simulation it reports)."""
+    model_runs = table1.reproduce(PRESET, progress, "model", table1.PHYSICS_RATE)
+    physical_runs = table1.reproduce(PRESET, progress, "mujoco", table1.PHYSICS_RATE, simulate)
+    measured = {case: metrics.tracking_metrics(run.table) for case, run in model_runs.items()}
+    physical = {case: metrics.tracking_metrics(run.table)
+                for case, run in physical_runs.items()}
+    lines = [f"Written by `python -m wmr_asmc.physics_report` (preset `{PRESET}`, controller "
+             f"at {table1.PHYSICS_RATE:g} Hz on both plants, floor mu = "
+             f"{configuration.scenario('eight-patch').plant.friction:g}, no sensor noise).",
+             "", table1.format_table(measured, {"MuJoCo": physical}), "",
+             f"Scenarios (errors after t = {SETTLED:g} s; slip = max over both wheels of "
+             "|r omega_w - contact-point speed|):", "",
+             "| scenario | ctrl | plant | mse | max position error [m] | final error | "
+             "mean wheel torque [N m] | max slip [m/s] |",
+             "|---|---|---|---|---|---|---|---|"]
+    for controller in ("smc", "asmc"):
+        lines.append(_scenario_row("eight", controller, "mujoco",
+                                   physical_runs["eight", controller]))
+    for (name, controller, engine), config in scenario_configs().items():
+        lines.append(_scenario_row(name, controller, engine, simulate(config, progress)))
+    patch = configuration.scenario("eight-patch").plant
+    payload = configuration.scenario("payload", preset=PRESET)
+    lines += ["", f"eight-patch: mu = {patch.patch_friction:g} for "
+              f"{patch.patch_x[0]:g} <= x <= {patch.patch_x[1]:g} m; payload: "
+              f"+{100 * payload.scenario.payload_factor:g} % m and I from "
+              f"t = {payload.scenario.payload_time:g} s (MuJoCo: a body "
+              f"{100 * payload.plant.payload_offset:g} cm ahead of the axle)."]
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m wmr_asmc.physics_report",
+                                     description="write the MuJoCo results into README.md")
+    parser.add_argument("--readme", type=Path, default=README)
+    args = parser.parse_args(argv)
+    write_block(BLOCK, block(progress=True), args.readme)
+    print(args.readme)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
