@@ -25,7 +25,7 @@ import numpy as np
 from wmr_asmc.model.parameters import CONTROLLERS
 from wmr_asmc.util.cache import cache_directory
 
-__all__ = ["Controller", "library_path", "OUTPUT_SIZE", "OUTPUT_FIELDS"]
+__all__ = ["Controller", "library_path", "OUTPUT_SIZE", "OUTPUT_FIELDS", "SAMPLE_FIELDS"]
 
 #: The generated C this package compiles (the checkout's or the installed package's).
 GENERATED = Path(__file__).resolve().parent.parent / "generated"
@@ -34,6 +34,8 @@ ADAPTER = Path(__file__).resolve().parent / "c" / "controller_adapter.c"
 OUTPUT_FIELDS = ["tau_r", "tau_l", "volt_r", "volt_l", "s1", "s2", "e_v", "e_w",
                  "x_e", "y_e", "theta_e", "saturated", "gamma1", "gamma2"]
 OUTPUT_SIZE = len(OUTPUT_FIELDS)
+#: wmr_physics_sample's row: the output row, then cos and sin of the true yaw.
+SAMPLE_FIELDS = OUTPUT_FIELDS + ["cos_yaw", "sin_yaw"]
 _FLAGS = ["-O2", "-ffp-contract=off", "-std=c99", "-shared", "-fPIC"]
 
 
@@ -111,3 +113,15 @@ class Controller:
                      self.velocity.ctypes.data, self.reference.ctypes.data,
                      self.row.ctypes.data)
         self.step = lambda: function(*arguments)
+        sample = library.wmr_physics_sample
+        sample.argtypes = [pointer] * 9 + [ctypes.c_int, ctypes.c_int]
+        sample.restype = ctypes.c_int
+        self._sample = sample
+
+    def sampler(self):
+        """``sample(qpos, qvel, noise, reference, ctrl, row, record_q, record_v, nq, nv)``
+        on addresses (ints) of doubles: one control sample measured from the
+        MuJoCo state (physics/c/controller_adapter.c, ``wmr_physics_sample``)."""
+        memory = ctypes.addressof(self._memory)
+        sample = self._sample
+        return lambda *addresses: sample(memory, *addresses)

@@ -38,7 +38,7 @@ from wmr_asmc.model import functions, names, reference, robot as equations
 from wmr_asmc.model.parameters import Config
 
 from . import robot
-from .controller import Controller, OUTPUT_FIELDS
+from .controller import Controller, OUTPUT_FIELDS, SAMPLE_FIELDS
 
 __all__ = ["Run", "simulate", "SLIP_COLUMNS", "COLUMNS", "PhysicsDiverged"]
 
@@ -163,15 +163,22 @@ def _simulate(mujoco, config: Config, progress: bool, messages) -> Run:
 
     controller = Controller(config.scenario.controller, config.controller_vector(),
                             config.initial_controller_state()[2:4])
-    pose, velocity, target, row = (controller.pose, controller.velocity,
-                                   controller.reference, controller.row)
-    step = controller.step
-    qpos, qvel, ctrl = data.qpos, data.qvel, data.ctrl
+    sample = controller.sampler()
+    qpos, ctrl = data.qpos, data.ctrl
     push = data.xfrc_applied[chassis]
     positions = np.empty((samples, model.nq))
     velocities = np.empty((samples, model.nv))
-    outputs = np.empty((samples, len(OUTPUT_FIELDS)))
+    outputs = np.empty((samples, len(SAMPLE_FIELDS)))
     statuses = np.empty(samples, dtype=np.int32)
+    references = np.ascontiguousarray(references)
+    noise = np.ascontiguousarray(noise)
+    # Addresses for the one foreign call per sample (row k at base + k * stride).
+    state_addresses = (data.qpos.ctypes.data, data.qvel.ctypes.data)
+    ctrl_address = ctrl.ctypes.data
+    bases = [(array.ctypes.data, array.strides[0])
+             for array in (noise, references, outputs, positions, velocities)]
+    sizes = (model.nq, model.nv)
+    cosine, sine = SAMPLE_FIELDS.index("cos_yaw"), SAMPLE_FIELDS.index("sin_yaw")
     plant, scenario = config.plant, config.scenario
     mass, inertia = shape.total_mass, shape.total_yaw_inertia
     payload_due = scenario.payload and scenario.payload_factor != 0
@@ -182,25 +189,13 @@ def _simulate(mujoco, config: Config, progress: bool, messages) -> Run:
     mj_step, cos, sin, atan2 = mujoco.mj_step, math.cos, math.sin, math.atan2
 
     for k in range(samples):
-        positions[k] = qpos
-        velocities[k] = qvel
-        qw, qx, qy, qz = qpos[3], qpos[4], qpos[5], qpos[6]
-        yaw = atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
-        c, s = cos(yaw), sin(yaw)
-        # Body-frame velocities: free-joint linear velocity is in the world
-        # frame, angular in the body frame (its world z component is the yaw rate).
-        forward = qvel[0] * c + qvel[1] * s
-        turn = (2 * (qx * qz - qw * qy) * qvel[3] + 2 * (qy * qz + qw * qx) * qvel[4]
-                + (1 - 2 * (qx * qx + qy * qy)) * qvel[5])
-        sensed = noise[k]
-        pose[0], pose[1], pose[2] = qpos[0] + sensed[0], qpos[1] + sensed[1], yaw + sensed[2]
-        velocity[0], velocity[1] = forward + sensed[3], turn + sensed[4]
-        target[:] = references[k]
-        statuses[k] = step()
-        outputs[k] = row
+        statuses[k] = sample(*state_addresses, *(base + k * stride for base, stride in bases[:2]),
+                             ctrl_address, *(base + k * stride for base, stride in bases[2:]),
+                             *sizes)
         if k == samples - 1:
             break
-        ctrl[0], ctrl[1] = row[2], row[3]
+        row = outputs[k]
+        c, s = row[cosine], row[sine]
         if patch:
             # Each tyre's friction is the floor's under its hub: the patch's or mu.
             for wheel, side in ((0, -1.0), (1, 1.0)):
@@ -238,7 +233,7 @@ def _simulate(mujoco, config: Config, progress: bool, messages) -> Run:
                               f"times{said})")
     return Run(config=config, data=_table(config, shape, times, references, positions,
                                            velocities, outputs),
-               statuses=statuses, saturated=outputs[:, OUTPUT_FIELDS.index("saturated")])
+               statuses=statuses, saturated=outputs[:, SAMPLE_FIELDS.index("saturated")])
 
 
 def _add_payload(model, body: int, config: Config) -> None:

@@ -1,10 +1,14 @@
 /* Adapter between the MuJoCo loop (wmr_asmc.physics, via ctypes) and the
  * generated typed controller API of one kind, selected at compile time with
- * -DWMR_KIND_SMC or -DWMR_KIND_ASMC.  It only moves numbers: the controller
+ * -DWMR_KIND_SMC or -DWMR_KIND_ASMC.  It computes no control: the controller
  * is the generated wmr_<kind>_controller_init/step, called as firmware
- * calls it, with a caller-owned struct whose size this file reports.
+ * calls it, with a caller-owned struct whose size this file reports.  What
+ * it adds is the robot's sensor (wmr_physics_sample): the measurement read
+ * from the MuJoCo state, so a control sample costs one foreign call.
  */
+#include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 #if defined(WMR_KIND_SMC)
 #include "wmr_smc_controller.h"
@@ -59,5 +63,40 @@ int wmr_physics_step(void *controller, const double *pose, const double *velocit
     }
     for (i = 0; i < 3; ++i) row[8 + i] = output.tracking_error[i];
     row[11] = (double)output.saturated;
+    return status;
+}
+
+/* One control sample of the MuJoCo loop.
+ *
+ * qpos, qvel: the MuJoCo state (free joint first: position, quaternion
+ * w x y z; linear velocity in the world frame, angular in the body frame).
+ * Measured pose = (x, y, yaw) of the chassis frame, v = its velocity along
+ * the heading, omega = the world z component of its angular velocity, each
+ * plus noise[0..4].  Runs wmr_physics_step with reference[0..6], writes the
+ * held voltages to ctrl[0..1], the row (wmr_physics_step's, then cos and sin
+ * of the true yaw) to row[0..15], and copies the state to record_q[0..nq-1],
+ * record_v[0..nv-1].  Returns the controller's status. */
+int wmr_physics_sample(void *controller, const double *qpos, const double *qvel,
+                       const double *noise, const double *reference, double *ctrl,
+                       double *row, double *record_q, double *record_v, int nq, int nv)
+{
+    const double w = qpos[3], x = qpos[4], y = qpos[5], z = qpos[6];
+    const double yaw = atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
+    const double c = cos(yaw), s = sin(yaw);
+    double pose[3], velocity[2];
+    int status;
+    memcpy(record_q, qpos, (size_t)nq * sizeof(double));
+    memcpy(record_v, qvel, (size_t)nv * sizeof(double));
+    pose[0] = qpos[0] + noise[0];
+    pose[1] = qpos[1] + noise[1];
+    pose[2] = yaw + noise[2];
+    velocity[0] = qvel[0] * c + qvel[1] * s + noise[3];
+    velocity[1] = 2 * (x * z - w * y) * qvel[3] + 2 * (y * z + w * x) * qvel[4]
+        + (1 - 2 * (x * x + y * y)) * qvel[5] + noise[4];
+    status = wmr_physics_step(controller, pose, velocity, reference, row);
+    ctrl[0] = row[2];
+    ctrl[1] = row[3];
+    row[14] = c;
+    row[15] = s;
     return status;
 }
