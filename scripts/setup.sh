@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Install what wmr-asmc needs on a fresh Debian machine, only what is missing:
 # from Debian, the C compiler, the ARM toolchain, QEMU, clang with its
-# sanitizer and libFuzzer runtimes, valgrind, and Python with venv; then a
+# sanitizer and libFuzzer runtimes, valgrind, Mesa's EGL, and Python with venv; then a
 # Python venv .venv with the project and its test/plot/cluster/physics extras
 # (physics: MuJoCo, the physical plant of `--plant mujoco`).
 # Safe to run repeatedly.
@@ -19,7 +19,9 @@ install() {
 }
 
 missing=()
-for package in gcc make gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang valgrind; do
+# libegl1, libegl-mesa0, libgl1-mesa-dri: offscreen rendering of MuJoCo frames (EGL, llvmpipe).
+for package in gcc make gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang valgrind \
+    libegl1 libegl-mesa0 libgl1-mesa-dri; do
   dpkg -s "$package" >/dev/null 2>&1 || missing+=("$package")
 done
 python=${PYTHON:-python3}

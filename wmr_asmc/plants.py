@@ -25,12 +25,20 @@ def simulate(config: Config, progress: bool = False):
 
 def write_figures(runs: dict, out, stem: str) -> list:
     """The figures of the runs' engine: the model's panels for every run, and
-    for MuJoCo runs also the top-down path with the floor and the wheel slip."""
+    for MuJoCo runs also the top-down path with the floor and the wheel slip
+    and, where offscreen rendering works, a strip of rendered frames."""
     from wmr_asmc.sim import figures
 
     written = figures.write_figures(runs, out, stem)
     if any(run.config.plant.engine == "mujoco" for run in runs.values()):
         from wmr_asmc.physics import figures as physics_figures
 
+        from wmr_asmc.physics import render
+
         written.append(physics_figures.write_path_figure(runs, out, stem))
+        for label, run in runs.items():
+            frames = render.write_frame_strip(run, out, f"{stem}_{label}" if len(runs) > 1
+                                              else stem)
+            if frames is not None:
+                written.append(frames)
     return written
