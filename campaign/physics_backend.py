@@ -10,8 +10,8 @@ as not finite, like a diverged run of the other backends.
 
 The lumped uncertainty delta of eq. (25), which runs.csv summarises as
 Gamma*, is for a physical plant what the body's measured acceleration has
-beyond the nominal E tau: delta = d/dt [v, omega] - E_nominal tau, the
-acceleration by central differences of the true v and omega.
+beyond what the nominal model predicts (the run's truth,
+:mod:`wmr_asmc.physics.simulate`).
 """
 
 from __future__ import annotations
@@ -19,12 +19,13 @@ from __future__ import annotations
 import numpy as np
 
 from wmr_asmc.model import config as configuration
+from wmr_asmc.model import names
 from wmr_asmc.model.parameters import Config
 from wmr_asmc.physics import simulate as physics
 
 from .sampling import RunSample, apply
 
-__all__ = ["physics_series", "physics_config"]
+__all__ = ["physics_run", "physics_config"]
 
 
 def physics_config(config: Config, sample: RunSample, controller: str) -> Config:
@@ -36,28 +37,13 @@ def physics_config(config: Config, sample: RunSample, controller: str) -> Config
         "noise_seed": int(sample.noise_seed)}))
 
 
-def _nominal_acceleration(config: Config, torque_r: np.ndarray, torque_l: np.ndarray):
-    """E_nominal tau of eq. (11) from the controller's own parameters, per sample."""
-    from .backend import _nominal_matrix
-
-    matrix = np.asarray(_nominal_matrix(np.array(config.controller_vector())))
-    return matrix @ np.vstack([torque_r, torque_l])
-
-
-def physics_series(config: Config, sample: RunSample, controller: str,
-                   columns: list[str]) -> np.ndarray:
-    """Per-sample rows (``columns``, the campaign's series) of one run on MuJoCo."""
+def physics_run(config: Config, sample: RunSample, controller: str):
+    """``(scenario, rows, truth)`` of one run on MuJoCo (rows: CSV_COLUMNS)."""
     scenario = physics_config(config, sample, controller)
     try:
         run = physics.simulate(scenario)
     except physics.PhysicsDiverged:
-        samples = int(round(scenario.scenario.duration / scenario.sample_period)) + 1
-        return np.full((samples, len(columns)), np.nan)
-    table = run.table
-    beta = scenario.sliding.beta
-    rates = np.vstack([np.gradient(table["v"], table["t"]), np.gradient(table["w"], table["t"])])
-    delta = rates - _nominal_acceleration(scenario, table["tau_r"], table["tau_l"])
-    extra = {"integral_v": (table["s1"] - table["e_v"]) / beta,
-             "integral_w": (table["s2"] - table["e_w"]) / beta,
-             "delta1": delta[0], "delta2": delta[1], "saturated": run.saturated}
-    return np.column_stack([extra[name] if name in extra else table[name] for name in columns])
+        count = int(round(scenario.scenario.duration / scenario.sample_period)) + 1
+        return (scenario, np.full((count, len(names.CSV_COLUMNS)), np.nan),
+                np.full((count, len(names.TRUTH)), np.nan))
+    return scenario, run.data[:, :len(names.CSV_COLUMNS)], run.truth

@@ -15,13 +15,16 @@ the rate is 0) the loop
    disturbance as a force m(t) tau_d1 along the heading and a yaw torque
    I(t) tau_d2 on the chassis, and the payload at its time.
 
-Row k has the columns of :data:`wmr_asmc.model.names.CSV_COLUMNS` at t_k, with
-the true pose, velocities and tracking error (what the robot did; equal to
-the controller's when there is no noise), the controller's own s, e_c,
-Gamma_hat (before its step, as the model's simulation writes them), torques and
-voltages, then :data:`SLIP_COLUMNS`: per wheel, rim speed r omega_w minus the
-ground speed of the wheel's contact point along the heading [m/s] (0 when it
-rolls without slipping; > 0 when it spins faster than it advances).
+Row k has the columns of :data:`wmr_asmc.model.names.CSV_COLUMNS` at t_k, as
+the model's simulation writes them: the true pose and velocities, the
+reference, the controller's own tracking error (from the measurement), s,
+e_c, Gamma_hat (before its step), torques and voltages; then
+:data:`SLIP_COLUMNS`: per wheel, rim speed r omega_w minus the ground speed
+of the wheel's contact point along the heading [m/s] (0 when it rolls
+without slipping; > 0 when it spins faster than it advances).  The run's
+truth (:data:`wmr_asmc.model.names.TRUTH`: the true tracking error, the
+lumped uncertainty, the integrals) sits beside the rows, as in the model's
+simulation, and the metrics read it.
 """
 
 from __future__ import annotations
@@ -34,11 +37,11 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from wmr_asmc.model import functions, names, reference, robot as equations
+from wmr_asmc.model import closed_loop, functions, names, reference, robot as equations
 from wmr_asmc.model.parameters import Config
 
 from . import robot
-from .controller import Controller, OUTPUT_FIELDS, SAMPLE_FIELDS
+from .controller import Controller, SAMPLE_FIELDS
 
 __all__ = ["Run", "simulate", "SLIP_COLUMNS", "COLUMNS", "PhysicsDiverged"]
 
@@ -46,8 +49,8 @@ __all__ = ["Run", "simulate", "SLIP_COLUMNS", "COLUMNS", "PhysicsDiverged"]
 SLIP_COLUMNS = ["slip_r", "slip_l"]
 #: The CSV columns of a MuJoCo run: the simulators' own, then the slip.
 COLUMNS = list(names.CSV_COLUMNS) + SLIP_COLUMNS
-_FROM_CONTROLLER = ["e_v", "e_w", "s1", "s2", "gamma1", "gamma2", "tau_r", "tau_l",
-                    "volt_r", "volt_l"]
+_FROM_CONTROLLER = ["x_e", "y_e", "theta_e", "e_v", "e_w", "s1", "s2", "gamma1", "gamma2",
+                    "tau_r", "tau_l", "volt_r", "volt_l"]
 
 
 class PhysicsDiverged(RuntimeError):
@@ -60,13 +63,17 @@ class Run:
 
     config: Config
     data: np.ndarray        #: (samples, len(COLUMNS))
+    truth: np.ndarray       #: (samples, len(model.names.TRUTH))
     statuses: np.ndarray    #: controller status code per sample (0 = OK)
     saturated: np.ndarray   #: 1 where a voltage was clipped
     columns: tuple = tuple(COLUMNS)
 
     @property
     def table(self) -> dict[str, np.ndarray]:
-        return {name: self.data[:, i] for i, name in enumerate(self.columns)}
+        """Columns by name, and the truth entries as ``truth_<name>``."""
+        table = {name: self.data[:, i] for i, name in enumerate(self.columns)}
+        table.update({f"truth_{name}": self.truth[:, i] for i, name in enumerate(names.TRUTH)})
+        return table
 
 
 def _mapped(function: ca.Function, *arguments) -> np.ndarray:
@@ -231,9 +238,9 @@ def _simulate(mujoco, config: Config, progress: bool, messages) -> Run:
         raise PhysicsDiverged("the MuJoCo simulation became unstable (bad acceleration "
                               f"{unstable[0]}, position {unstable[1]}, velocity {unstable[2]} "
                               f"times{said})")
-    return Run(config=config, data=_table(config, shape, times, references, positions,
-                                           velocities, outputs),
-               statuses=statuses, saturated=outputs[:, SAMPLE_FIELDS.index("saturated")])
+    table, truth = _table(config, shape, times, references, positions, velocities, outputs)
+    return Run(config=config, data=table, truth=truth, statuses=statuses,
+               saturated=outputs[:, SAMPLE_FIELDS.index("saturated")])
 
 
 def _add_payload(model, body: int, config: Config) -> None:
@@ -249,27 +256,63 @@ def _add_payload(model, body: int, config: Config) -> None:
     model.body_inertia[body] = [0.6 * yaw, 0.6 * yaw, yaw]
 
 
-def _table(config, shape, times, references, positions, velocities, outputs) -> np.ndarray:
-    """The CSV table from the recorded states and controller outputs."""
+def _table(config, shape, times, references, positions, velocities, outputs):
+    """The CSV table (:data:`COLUMNS`) and the truth (:data:`model.names.TRUTH`)
+    from the recorded states and controller outputs."""
     rotation = _rotation(positions[:, 3:7])
     heading = np.unwrap(np.arctan2(rotation[:, 1, 0], rotation[:, 0, 0]))
     linear = velocities[:, 0:3]
     forward = linear[:, 0] * np.cos(heading) + linear[:, 1] * np.sin(heading)
     turn = np.einsum("nj,nj->n", rotation[:, 2, :], velocities[:, 3:6])
-    pose = np.column_stack([positions[:, 0], positions[:, 1], heading])
-    error = _mapped(functions.tracking_error(), pose.T, references[:, 0:3].T).T
-    columns = {"t": times, "x": pose[:, 0], "y": pose[:, 1], "theta": heading,
-               "v": forward, "w": turn,
-               "x_e": error[:, 0], "y_e": error[:, 1],
-               "theta_e": np.arctan2(np.sin(error[:, 2]), np.cos(error[:, 2]))}
+    columns = {"t": times, "x": positions[:, 0], "y": positions[:, 1], "theta": heading,
+               "v": forward, "w": turn}
     for index, name in enumerate(names.REFERENCE[0:5]):
         columns[name] = references[:, index]
     columns["theta_r"] = _continuous(references[:, 2])
     for name in _FROM_CONTROLLER:
-        columns[name] = outputs[:, OUTPUT_FIELDS.index(name)]
+        columns[name] = outputs[:, SAMPLE_FIELDS.index(name)]
     slip = _slip(shape, positions, velocities)
     columns["slip_r"], columns["slip_l"] = slip[:, 0], slip[:, 1]
-    return np.column_stack([columns[name] for name in COLUMNS])
+    truth = _truth(config, columns, references, outputs)
+    return np.column_stack([columns[name] for name in COLUMNS]), truth
+
+
+def _believed_acceleration(count: int) -> ca.Function:
+    """[v, omega]' the controller's nominal model predicts for the true state and
+    the applied voltages (the model's plant ODE in the nominal world)."""
+    state, voltage = ca.SX.sym("state", len(names.PLANT_STATE)), ca.SX.sym("voltage", 2)
+    t, gains = ca.SX.sym("t"), ca.SX.sym("gains", len(names.CONTROLLER_PARAMETERS))
+    rate = functions.plant_ode()(state, voltage, t, closed_loop.nominal_world(gains))[0]
+    return ca.Function("believed_acceleration", [state, voltage, t, gains],
+                       [rate[len(names.POSE):]]).map(count)
+
+
+def _truth(config, columns, references, outputs) -> np.ndarray:
+    """What the robot did, beside what the controller saw (:data:`model.names.TRUTH`).
+
+    x_e, y_e, theta_e: the true tracking error (5) of the MuJoCo pose;
+    delta: the body's acceleration (central differences of the true v, omega)
+    beyond what the nominal model predicts for the applied voltages, the
+    lumped uncertainty of eq. (25) as a physical plant has it; the integrals
+    of e_c from s = e_c + beta * integral (14); saturated from the controller.
+    """
+    pose = np.column_stack([columns[name] for name in names.POSE])
+    error = _mapped(functions.tracking_error(), pose.T, references[:, 0:3].T).T
+    state = np.column_stack([columns[name] for name in names.PLANT_STATE])
+    voltage = np.column_stack([columns["volt_r"], columns["volt_l"]])
+    count, t = len(state), columns["t"]
+    believed = np.asarray(_believed_acceleration(count)(
+        state.T, voltage.T, t.reshape(1, -1), np.array(config.controller_vector())))
+    measured = np.vstack([np.gradient(columns["v"], t), np.gradient(columns["w"], t)]) \
+        if count > 1 else np.zeros((2, count))
+    delta = measured - believed
+    beta = config.sliding.beta
+    parts = {"x_e": error[:, 0], "y_e": error[:, 1], "theta_e": error[:, 2],
+             "delta_1": delta[0], "delta_2": delta[1],
+             "integral_v": (columns["s1"] - columns["e_v"]) / beta,
+             "integral_w": (columns["s2"] - columns["e_w"]) / beta,
+             "saturated": outputs[:, SAMPLE_FIELDS.index("saturated")]}
+    return np.column_stack([parts[name] for name in names.TRUTH])
 
 
 def _continuous(raw: np.ndarray) -> np.ndarray:
