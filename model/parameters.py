@@ -122,7 +122,7 @@ class Plant:
     patch_x: tuple[float, float] = (2.2, 2.8)   #: patch extent in x [m]
     patch_y: tuple[float, float] = (-5.0, 5.0)  #: patch extent in y [m]
     bump: bool = False          #: a ridge across the floor
-    bump_height: float = 0.01   #: how far the ridge stands out of the floor [m]
+    bump_height: float = 0.005  #: how far the ridge stands out of the floor [m]
     bump_x: float = -2.5        #: the ridge runs along y at this x [m]
     payload_offset: float = 0.05  #: payload centre of mass ahead of the axle [m]
     position_noise: float = 0.0  #: std of the measured x, y [m]

@@ -3,7 +3,7 @@
 Table 1 on the MuJoCo robot beside the model's plant (``realistic`` preset,
 controller at 1 kHz, both plants driven by the same compiled controller
 law), then the scenarios only a physics engine has: the low-friction patch
-across the eight and the payload.  Everything in the block is this module's
+across the eight, the ridge and the payload.  Everything in the block is this module's
 output; a test regenerates it and fails when the README differs.
 """
 
@@ -34,9 +34,9 @@ SETTLED = 20.0
 def scenario_configs() -> dict[tuple[str, str, str], object]:
     """(scenario, controller, plant) -> Config of the patch and payload rows."""
     configs = {}
-    for controller in ("smc", "asmc"):
-        configs["eight-patch", controller, "mujoco"] = configuration.scenario("eight-patch",
-                                                                              controller)
+    for name in ("eight-patch", "eight-bump"):
+        for controller in ("smc", "asmc"):
+            configs[name, controller, "mujoco"] = configuration.scenario(name, controller)
     for controller in ("smc", "asmc"):
         for engine in ("model", "mujoco"):
             payload = configuration.scenario("payload", controller, preset=PRESET).with_values(
@@ -87,9 +87,11 @@ def block(progress: bool = False, simulate=plants.simulate) -> str:
     for (name, controller, engine), config in scenario_configs().items():
         lines.append(_scenario_row(name, controller, engine, simulate(config, progress)))
     patch = configuration.scenario("eight-patch").plant
+    bump = configuration.scenario("eight-bump").plant
     payload = configuration.scenario("payload", preset=PRESET)
     lines += ["", f"eight-patch: mu = {patch.patch_friction:g} for "
-              f"{patch.patch_x[0]:g} <= x <= {patch.patch_x[1]:g} m; payload: "
+              f"{patch.patch_x[0]:g} <= x <= {patch.patch_x[1]:g} m; eight-bump: a ridge "
+              f"{1000 * bump.bump_height:g} mm high along x = {bump.bump_x:g} m; payload: "
               f"+{100 * payload.scenario.payload_factor:g} % m and I from "
               f"t = {payload.scenario.payload_time:g} s (MuJoCo: a body "
               f"{100 * payload.plant.payload_offset:g} cm ahead of the axle)."]
