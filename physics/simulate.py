@@ -30,6 +30,7 @@ simulation, and the metrics read it.
 from __future__ import annotations
 
 import collections
+import functools
 import math
 import sys
 from dataclasses import dataclass
@@ -76,21 +77,60 @@ class Run:
         return table
 
 
+#: Columns per evaluation of a mapped Function: building a map is paid once
+#: per Function and block size, not per run length.
+_BLOCK = 2000
+
+
+@functools.lru_cache(maxsize=32)
+def _block_map(function: ca.Function) -> ca.Function:
+    return function.map(_BLOCK)
+
+
 def _mapped(function: ca.Function, *arguments) -> np.ndarray:
-    """``function`` evaluated column by column over ``arguments`` (one call)."""
+    """``function`` evaluated column by column over ``arguments`` (first output),
+    in blocks of :data:`_BLOCK` columns; ``function`` should be built once
+    (the maps are cached by Function)."""
     count = np.shape(arguments[0])[-1]
-    result = function.map(count)(*arguments)
-    return np.asarray(result[0] if isinstance(result, (tuple, list)) else result)
+    mapped = _block_map(function)
+    parts = []
+    for first in range(0, count, _BLOCK):
+        block = [np.asarray(a, dtype=float)[:, first:first + _BLOCK] for a in arguments]
+        size = block[0].shape[1]
+        if size < _BLOCK:                  # pad the last block, then drop the padding
+            block = [np.pad(b, ((0, 0), (0, _BLOCK - size)), mode="edge") if b.shape[1] > 1
+                     else b for b in block]
+        result = mapped(*block)
+        result = result[0] if isinstance(result, (tuple, list)) else result
+        parts.append(np.asarray(result)[:, :size])
+    return np.hstack(parts)
+
+
+@functools.lru_cache(maxsize=None)
+def _disturbance_function() -> ca.Function:
+    """tau_d(t; amplitude, frequency) of the model (robot.disturbance)."""
+    t, amplitude, frequency = ca.SX.sym("t"), ca.SX.sym("amplitude"), ca.SX.sym("frequency")
+    return ca.Function("disturbance", [t, amplitude, frequency],
+                       [equations.disturbance(t, amplitude, frequency)])
+
+
+@functools.lru_cache(maxsize=None)
+def _tracking_error() -> ca.Function:
+    return functions.tracking_error()
+
+
+@functools.lru_cache(maxsize=32)
+def _reference(trajectory: str, x_text: str, y_text: str) -> ca.Function:
+    return reference.build_named(trajectory, x_text, y_text)
 
 
 def _disturbance(config: Config, times: np.ndarray) -> np.ndarray:
-    """tau_d(t) of the model (robot.disturbance) at ``times``, (2, len(times))."""
-    t = ca.SX.sym("t")
+    """tau_d(t) of the scenario at ``times``, (2, len(times))."""
     scenario = config.scenario
     amplitude = scenario.disturbance_amplitude if scenario.disturbance else 0.0
-    function = ca.Function("disturbance", [t], [equations.disturbance(
-        t, amplitude, scenario.disturbance_frequency)])
-    return _mapped(function, times.reshape(1, -1))
+    count = len(times)
+    return _mapped(_disturbance_function(), times.reshape(1, -1), np.full((1, count), amplitude),
+                   np.full((1, count), scenario.disturbance_frequency))
 
 
 def _noise(config: Config, samples: int) -> np.ndarray:
@@ -162,7 +202,7 @@ def _simulate(mujoco, config: Config, progress: bool, messages) -> Run:
     tyres = [model.geom(name).id for name in robot.WHEEL_GEOMS]
     friction = model.geom_friction
 
-    trajectory = reference.build(config)
+    trajectory = _reference(config.scenario.trajectory, config.reference.x, config.reference.y)
     references = _mapped(trajectory, times.reshape(1, -1)).T      # (samples, 7)
     step_times = (times[:, None] + dt * np.arange(per_sample)[None, :]).ravel()
     disturbance = _disturbance(config, step_times).T.reshape(samples, per_sample, 2)
@@ -277,14 +317,15 @@ def _table(config, shape, times, references, positions, velocities, outputs):
     return np.column_stack([columns[name] for name in COLUMNS]), truth
 
 
-def _believed_acceleration(count: int) -> ca.Function:
+@functools.lru_cache(maxsize=None)
+def _believed_acceleration() -> ca.Function:
     """[v, omega]' the controller's nominal model predicts for the true state and
     the applied voltages (the model's plant ODE in the nominal world)."""
     state, voltage = ca.SX.sym("state", len(names.PLANT_STATE)), ca.SX.sym("voltage", 2)
     t, gains = ca.SX.sym("t"), ca.SX.sym("gains", len(names.CONTROLLER_PARAMETERS))
     rate = functions.plant_ode()(state, voltage, t, closed_loop.nominal_world(gains))[0]
     return ca.Function("believed_acceleration", [state, voltage, t, gains],
-                       [rate[len(names.POSE):]]).map(count)
+                       [rate[len(names.POSE):]])
 
 
 def _truth(config, columns, references, outputs) -> np.ndarray:
@@ -297,12 +338,13 @@ def _truth(config, columns, references, outputs) -> np.ndarray:
     of e_c from s = e_c + beta * integral (14); saturated from the controller.
     """
     pose = np.column_stack([columns[name] for name in names.POSE])
-    error = _mapped(functions.tracking_error(), pose.T, references[:, 0:3].T).T
+    error = _mapped(_tracking_error(), pose.T, references[:, 0:3].T).T
     state = np.column_stack([columns[name] for name in names.PLANT_STATE])
     voltage = np.column_stack([columns["volt_r"], columns["volt_l"]])
     count, t = len(state), columns["t"]
-    believed = np.asarray(_believed_acceleration(count)(
-        state.T, voltage.T, t.reshape(1, -1), np.array(config.controller_vector())))
+    gains = np.array(config.controller_vector()).reshape(-1, 1)
+    believed = _mapped(_believed_acceleration(), state.T, voltage.T, t.reshape(1, -1),
+                       np.repeat(gains, count, axis=1))
     measured = np.vstack([np.gradient(columns["v"], t), np.gradient(columns["w"], t)]) \
         if count > 1 else np.zeros((2, count))
     delta = measured - believed
