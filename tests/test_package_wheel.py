@@ -94,3 +94,14 @@ def test_package_wheel_runs_sweep_on_the_c_simulator(installed):
     assert all(float(row["finite"]) == 1 for row in rows if row["controller"] == "smc")
     # Compiled into the cache, never into the installed package.
     assert any((Path(installed[2]["WMR_ASMC_CACHE"])).rglob("*"))
+
+
+def test_package_wheel_runs_simulate_on_the_mujoco_plant(installed):
+    # The controller library is compiled from the installed generated/ and
+    # physics/c/ into the cache.
+    done = _run(installed, "simulate", "--scenario", "eight-patch", "--controller", "smc",
+                "--out", "physical", "--quiet")
+    assert done.returncode == 0, done.stderr
+    header = (installed[1] / "physical" / "eight_smc.csv").read_text().split("\n", 1)[0]
+    assert header.endswith(",slip_r,slip_l")
+    assert list(Path(installed[2]["WMR_ASMC_CACHE"]).glob("physics_controller_smc_*.so"))
