@@ -7,7 +7,6 @@ import sys
 from pathlib import Path
 
 from wmr_asmc.model import config as configuration
-from wmr_asmc.model import names
 from wmr_asmc.model.parameters import CONTROLLERS, ENGINES, Config, ConfigError
 
 from wmr_asmc.util import files as output

@@ -41,6 +41,19 @@ NUMERIC = {
     "safety.integral_limit": ("pair", [0.0, 0.0], 0.0, False),  # 0 = unbounded
     "plant.mass_scale": ("real", 1.0, 0.0, True),
     "plant.inertia_scale": ("real", 1.0, 0.0, True),
+    "plant.friction": ("real", 1.0, 0.0, True),                 # mu > 0
+    "plant.casters": ("real", 2, 1, False),                     # whole: 1 or 2 casters
+    "plant.wheel_mass": ("real", 0.2, 0.0, True),
+    "plant.patch_friction": ("real", 0.2, 0.0, True),
+    "plant.patch_x": ("pair", [2.2, 2.8], None, False),         # anywhere on the floor
+    "plant.patch_y": ("pair", [-5.0, 5.0], None, False),
+    "plant.bump_height": ("real", 0.005, 0.0, True),
+    "plant.bump_x": ("real", -2.5, None, False),
+    "plant.payload_offset": ("real", 0.05, None, False),        # ahead (> 0) or behind
+    "plant.position_noise": ("real", 0.0, 0.0, False),          # standard deviations >= 0
+    "plant.heading_noise": ("real", 0.0, 0.0, False),
+    "plant.velocity_noise": ("real", 0.0, 0.0, False),
+    "plant.noise_seed": ("real", 0, 0, False),                  # whole, >= 0
     "scenario.duration": ("real", 1.0, 0.0, True),
     "scenario.q0": ("triple", [0.0, 0.0, 0.0], None, False),    # any finite posture
     "scenario.disturbance_amplitude": ("real", 0.5, 0.0, False),
@@ -53,8 +66,10 @@ NUMERIC = {
 CHOICES = {
     "scenario.trajectory": ("line", "eight"),
     "scenario.controller": ("smc", "asmc"),
+    "plant.engine": ("model", "mujoco"),
 }
-BOOLEANS = ["safety.anti_windup", "scenario.disturbance", "scenario.payload"]
+BOOLEANS = ["safety.anti_windup", "scenario.disturbance", "scenario.payload", "plant.patch",
+            "plant.bump"]
 TEXTS = ["reference.x", "reference.y"]
 
 INTERVAL = re.compile(r"([\[(])\s*(-?inf|[-+0-9.e]+)\s*,\s*(-?inf|[-+0-9.e]+)\s*([\])])")
