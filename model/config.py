@@ -268,6 +268,20 @@ def _check_consistency(config: Config) -> None:
         raise ConfigError('motor.voltage_limit = 0: plant.engine = "mujoco" needs bounded motor '
                           "voltages (unbounded ones ask a physical robot for kN wheel forces "
                           'and tip it over); set motor.voltage_limit > 0 or preset = "realistic"')
+    scenario = config.scenario
+    if plant.engine == "mujoco" and scenario.payload:
+        # The MuJoCo payload is a body: positive mass, and its own yaw inertia
+        # factor I - factor m offset^2 must stay positive.
+        if scenario.payload_factor < 0:
+            raise ConfigError(f"scenario.payload_factor = {scenario.payload_factor:g}: "
+                              'plant.engine = "mujoco" adds a payload body; must be >= 0')
+        reach = math.sqrt(config.robot.inertia * plant.inertia_scale
+                          / (config.robot.mass * plant.mass_scale))
+        if abs(plant.payload_offset) >= reach:
+            raise ConfigError(f"plant.payload_offset = {plant.payload_offset:g}: a payload of "
+                              "payload_factor m that far from the axle alone has more than "
+                              f"payload_factor I of yaw inertia; must be in (-{reach:.4g}, "
+                              f"{reach:.4g}) m")
     for key in ("patch_x", "patch_y"):
         low, high = getattr(plant, key)
         if not low < high:

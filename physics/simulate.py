@@ -288,10 +288,8 @@ def _add_payload(model, body: int, config: Config) -> None:
     its own yaw inertia making the robot's rise by payload_factor I."""
     factor, offset = config.scenario.payload_factor, config.plant.payload_offset
     mass = factor * config.robot.mass * config.plant.mass_scale
+    # Positive: model.config checks |offset| < sqrt(I / m).
     yaw = factor * config.robot.inertia * config.plant.inertia_scale - mass * offset ** 2
-    if yaw <= 0:
-        raise ValueError(f"plant.payload_offset = {offset:g}: the payload's own yaw inertia "
-                         "would be negative; put it nearer the axle")
     model.body_mass[body] = mass
     model.body_inertia[body] = [0.6 * yaw, 0.6 * yaw, yaw]
 

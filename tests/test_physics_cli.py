@@ -40,6 +40,11 @@ def test_physics_cli_simulate_writes_the_simulators_columns_and_slip(tmp_path):
     ('preset = "realistic"\n[plant]\nengine = "mujoco"\ncasters = 3\n',
      "plant.casters = 3: must be a whole number in [1, 2]"),
     ('preset = "realistic"\n[plant]\nengine = "physx"\n', 'plant.engine = \'physx\''),
+    # sqrt(I / m) = sqrt(2.5 / 5): beyond it the payload body cannot add 50 % of I.
+    ('preset = "realistic"\n[plant]\nengine = "mujoco"\npayload_offset = 0.75\n'
+     '[scenario]\npayload = true\n', "must be in (-0.7071, 0.7071) m"),
+    ('preset = "realistic"\n[plant]\nengine = "mujoco"\n[scenario]\npayload = true\n'
+     'payload_factor = -0.5\n', "scenario.payload_factor = -0.5"),
 ])
 def test_physics_cli_bad_plant_keys_are_input_errors(tmp_path, capsys, text, message):
     config = tmp_path / "bad.toml"
