@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Install what wmr-asmc needs on a fresh Debian machine, only what is missing:
-# from Debian, the C compiler, the ARM toolchain, QEMU, clang with its
-# sanitizer and libFuzzer runtimes, valgrind, Mesa's EGL, and Python with venv; then a
-# Python venv .venv with the project and its test/plot/cluster/physics extras
-# (physics: MuJoCo, the physical plant of `--plant mujoco`).
+# from Debian, the C and C++ compilers, CMake, the ARM toolchain, QEMU, clang
+# with its sanitizer and libFuzzer runtimes, valgrind, Mesa's EGL, and Python
+# with venv; then a Python venv .venv with the project and its
+# test/plot/cluster/physics extras (physics: MuJoCo, the physical plant of
+# `--plant mujoco`).
 # Safe to run repeatedly.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,8 +21,8 @@ install() {
 
 missing=()
 # libegl1, libegl-mesa0, libgl1-mesa-dri: offscreen rendering of MuJoCo frames (EGL, llvmpipe).
-for package in gcc make gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang valgrind \
-    libegl1 libegl-mesa0 libgl1-mesa-dri; do
+for package in gcc g++ make cmake gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm \
+    clang valgrind libegl1 libegl-mesa0 libgl1-mesa-dri; do
   dpkg -s "$package" >/dev/null 2>&1 || missing+=("$package")
 done
 python=${PYTHON:-python3}
