@@ -21,7 +21,9 @@ tau_w = (N k_t / R_a) V - (N^2 k_t k_b / R_a) omega_w, as a MuJoCo
 ``general`` actuator (fixed gain on the control, affine bias in the joint
 velocity), with ``ctrlrange = [-V_max, V_max]`` when V_max > 0.
 
-Contacts: elliptic friction cones, the Newton solver and a large
+Contacts: each tyre is a sphere of the wheel's radius, touching the floor
+in one point under its hub (a cylinder touches at both rim edges, whose
+scrubbing resists turning); elliptic friction cones, the Newton solver and a large
 ``impratio`` (MuJoCo's recommended way to keep its soft contacts from slow
 creep), contact time constant 2 dt (the smallest MuJoCo integrates stably),
 impedance 0.99.  The wheels and casters have a higher contact ``priority``
