@@ -78,9 +78,11 @@ def _sample(name: str, size: int, rng, presets) -> np.ndarray:
         values[names.PLANT_PARAMETERS.index("payload_factor")] = rng.choice([0.0, 0.5])
         return values
     if name == "plant_state":
-        return np.concatenate([_sample("pose", 3, rng, presets), _sample("velocity", 2, rng, presets)])
+        return np.concatenate([_sample("pose", len(names.POSE), rng, presets),
+                               _sample("velocity", len(names.VELOCITY), rng, presets)])
     if name == "motor":
-        return _perturbed(plant_vector[4:8], names.MOTOR_PARAMETERS, rng)
+        motor = [plant_vector[names.PLANT_PARAMETERS.index(n)] for n in names.MOTOR_PARAMETERS]
+        return _perturbed(motor, names.MOTOR_PARAMETERS, rng)
     if name in ("torque",):
         return uniform(-5, 5, size)
     if name in ("voltage",):
@@ -178,9 +180,10 @@ def _controller_edges(function: ca.Function, kind: str) -> list[list[np.ndarray]
                     rows.append(row_for(pose, velocity, reference, state, gains, world))
         # At rest on a standing reference: every rate zero.
         rest_reference = np.array([0.5, 0.1, 0.6, 0.0, 0.0, 0.0, 0.0])
-        rows.append(row_for(np.array([0.5, 0.1, 0.6]), np.zeros(2), rest_reference,
+        at_rest = np.zeros(len(names.VELOCITY))
+        rows.append(row_for(np.array([0.5, 0.1, 0.6]), at_rest, rest_reference,
                             np.array([0.0, 0.0, 2.0, 2.0]), gains, world))
-        rows.append(row_for(pose, np.zeros(2), reference, base_state, gains, world))
+        rows.append(row_for(pose, at_rest, reference, base_state, gains, world))
     # Saturation: a large error demands far more than V_max, with and without anti-windup,
     # and with the integral and Gamma_hat at their bounds.
     for anti_windup in (0.0, 1.0):

@@ -32,8 +32,8 @@ from __future__ import annotations
 import collections
 import functools
 import math
-import sys
 from dataclasses import dataclass
+from typing import Callable
 
 import casadi as ca
 import numpy as np
@@ -50,6 +50,8 @@ __all__ = ["Run", "simulate", "SLIP_COLUMNS", "COLUMNS", "PhysicsDiverged"]
 SLIP_COLUMNS = ["slip_r", "slip_l"]
 #: The CSV columns of a MuJoCo run: the simulators' own, then the slip.
 COLUMNS = list(names.CSV_COLUMNS) + SLIP_COLUMNS
+#: Samples between two progress reports.
+_PROGRESS_SAMPLES = 1000
 _FROM_CONTROLLER = ["x_e", "y_e", "theta_e", "e_v", "e_w", "s1", "s2", "gamma1", "gamma2",
                     "tau_r", "tau_l", "volt_r", "volt_l"]
 
@@ -167,8 +169,11 @@ def _slip(shape: robot.Layout, positions: np.ndarray, velocities: np.ndarray) ->
     return np.column_stack(slips)
 
 
-def simulate(config: Config, progress: bool = False) -> Run:
+def simulate(config: Config, progress: Callable[[float], None] | None = None) -> Run:
     """Run ``config`` on the MuJoCo plant; rows at t_k = k T_s, k = 0 .. N.
+
+    ``progress``, when given, is called now and then with the simulated time
+    reached so far [s] (e.g. :meth:`wmr_asmc.util.progress.Progress.set_done`).
 
     Raises :class:`PhysicsDiverged` when MuJoCo reports an unstable step.
     """
@@ -189,7 +194,8 @@ def _collect_warnings(mujoco) -> None:
         mujoco.set_mju_user_warning(_WARNINGS.append)
 
 
-def _simulate(mujoco, config: Config, progress: bool, messages) -> Run:
+def _simulate(mujoco, config: Config, progress: Callable[[float], None] | None,
+              messages) -> Run:
     period, per_sample, dt = config.sample_period, config.steps_per_sample, config.sim.dt
     samples = int(round(config.scenario.duration / period)) + 1
     times = np.arange(samples, dtype=float) * (per_sample * dt)
@@ -267,9 +273,8 @@ def _simulate(mujoco, config: Config, progress: bool, messages) -> Run:
             push[0], push[1], push[5] = push_force * c, push_force * s, \
                 inertia * disturbance[k, j, 1]
             mj_step(model, data)
-        if progress and (k % 5000 == 0 or k == samples - 2):
-            print(f"\r  simulated {times[k + 1]:8.2f} / {scenario.duration:g} s (MuJoCo)",
-                  end="" if k < samples - 2 else "\n", file=sys.stderr, flush=True)
+        if progress is not None and (k % _PROGRESS_SAMPLES == 0 or k == samples - 2):
+            progress(times[k + 1])
     unstable = [int(data.warning[w].number) for w in (mujoco.mjtWarning.mjWARN_BADQACC,
                                                       mujoco.mjtWarning.mjWARN_BADQPOS,
                                                       mujoco.mjtWarning.mjWARN_BADQVEL)]

@@ -10,6 +10,7 @@ from wmr_asmc.model import config as configuration
 from wmr_asmc.model.parameters import CONTROLLERS, ENGINES, Config, ConfigError
 
 from wmr_asmc.util import files as output
+from wmr_asmc.util.progress import Progress, significant
 
 from . import metrics
 from .simulate import simulate
@@ -19,7 +20,7 @@ __all__ = ["add_arguments", "run", "resolve_config"]
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     source = parser.add_mutually_exclusive_group(required=True)
-    source.add_argument("--config", type=Path, help="TOML scenario file (spec section 8)")
+    source.add_argument("--config", type=Path, help="TOML scenario file (keys: docs/configuration.md)")
     source.add_argument("--scenario", choices=sorted(configuration.SCENARIOS),
                         help="a named scenario")
     parser.add_argument("--controller", choices=CONTROLLERS,
@@ -46,22 +47,25 @@ def resolve_config(args: argparse.Namespace) -> Config:
     return config
 
 
-def _simulate(args: argparse.Namespace, config: Config):
-    """The run on the config's plant (the CLI supplies the engines, ``args.plants``)."""
+def _simulator(args: argparse.Namespace, config: Config):
+    """``simulate(config, progress)`` of the config's plant (the CLI supplies
+    every engine as ``args.plants``; without it only the model's plant runs)."""
     plants = getattr(args, "plants", None)
-    if plants is None:
-        if config.plant.engine != "model":
-            raise ConfigError(f"plant.engine = {config.plant.engine!r}: run it through the "
-                              "wmr-asmc command line")
-        return simulate(config, progress=not args.quiet)
-    return plants.simulate(config, progress=not args.quiet)
+    if plants is not None:
+        return plants.simulate
+    if config.plant.engine != "model":
+        raise ConfigError(f"plant.engine = {config.plant.engine!r}: run it through the "
+                          "wmr-asmc command line")
+    return simulate
 
 
 def run(args: argparse.Namespace) -> int:
     config = resolve_config(args)
     _warn_about_sampling(config)
-    result = _simulate(args, config)
     stem = f"{config.scenario.trajectory}_{config.scenario.controller}"
+    with Progress(config.scenario.duration, "s", f"simulate {stem}",
+                  enabled=not args.quiet) as bar:
+        result = _simulator(args, config)(config, progress=bar.set_done)
     csv_path = args.out / f"{stem}.csv"
     output.write_csv(csv_path, list(result.columns), result.data)
     values = metrics.tracking_metrics(result.table)
@@ -76,6 +80,10 @@ def run(args: argparse.Namespace) -> int:
         else:
             from . import figures
             written += figures.write_figures(runs, args.out, stem)
+    if not args.quiet:
+        print(f"{stem}: mse {significant(values['mse'])}, final error "
+              f"{significant(values['final_error'])}, torque TV "
+              f"{significant(values['torque_variation'])} N m/s", file=sys.stderr)
     for path in written:
         print(path)
     return 0

@@ -19,8 +19,8 @@ Times are ``t_k = k * (steps_per_sample * dt)``, as the C simulator forms them.
 from __future__ import annotations
 
 import functools
-import sys
 from dataclasses import dataclass
+from typing import Callable
 
 import casadi as ca
 import numpy as np
@@ -109,7 +109,8 @@ def _references(config: Config, times: np.ndarray) -> list[np.ndarray]:
             np.asarray(trajectory((times + dt).reshape(1, -1)))]
 
 
-def rollout(config: Config, noise: np.ndarray | None = None, progress: bool = False,
+def rollout(config: Config, noise: np.ndarray | None = None,
+            progress: Callable[[float], None] | None = None,
             chunk: int = CHUNK):
     """Rows, truth and the state at the last row of one run of ``config``.
 
@@ -147,9 +148,8 @@ def rollout(config: Config, noise: np.ndarray | None = None, progress: bool = Fa
                 _interpreted(kind, count, plant, state, chunk_noise,
                              *_references(config, times), times, step_dt, steps, gains, world)
         done += count
-        if progress:
-            print(f"\r  simulated {done * period:8.2f} / {config.scenario.duration:g} s",
-                  end="" if done < samples else "\n", file=sys.stderr, flush=True)
+        if progress is not None:
+            progress((done - 1) * period)
     heading = names.CSV_COLUMNS.index("theta_r")
     data[:, heading] = continuous_heading(data[:, heading])
     return data, truth, last[0], last[1]
@@ -171,8 +171,12 @@ def _interpreted(kind, count, plant, state, noise, start, middle, end, times, dt
     return (np.asarray(rows).T, np.asarray(truth).T, last, (plants[:, -1], states[:, -1]))
 
 
-def simulate(config: Config, progress: bool = False) -> Run:
-    """Simulate ``config``; rows at every sample t_k, k = 0 .. N, N = duration / period."""
+def simulate(config: Config, progress: Callable[[float], None] | None = None) -> Run:
+    """Simulate ``config``; rows at every sample t_k, k = 0 .. N, N = duration / period.
+
+    ``progress``, when given, is called between chunks with the simulated time
+    reached so far [s] (e.g. :meth:`wmr_asmc.util.progress.Progress.set_done`).
+    """
     data, truth, plant, state = rollout(config, progress=progress)
     return Run(config=config, data=data, final_plant_state=plant,
                final_controller_state=state, truth=truth)

@@ -11,13 +11,13 @@ rows for the same preset and rate.
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 from wmr_asmc.model import config as configuration
 from wmr_asmc.model.parameters import ENGINES, Config, ConfigError
 
 from wmr_asmc.util import files as output
+from wmr_asmc.util.progress import Progress
 
 from . import metrics
 from .simulate import simulate
@@ -51,40 +51,48 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
-def cases(preset: str = "paper", engine: str = "model",
-          rate: float | None = None) -> dict[tuple[str, str], Config]:
-    """(trajectory, controller) -> Config of the four cases of Table 1 on ``engine``,
-    the controller at ``rate`` Hz (None: the scenario's own)."""
+def cases(preset: str = "paper", engine: str = "model", rate: float | None = None,
+          scenarios: tuple[str, ...] = ("line", "eight")) -> dict[tuple[str, str], Config]:
+    """(scenario, controller) -> Config of each scenario with SMC and ASMC on
+    ``engine``, the controller at ``rate`` Hz (None: the scenario's own)."""
     configs = {}
-    for trajectory in ("line", "eight"):
+    for name in scenarios:
         for controller in ("smc", "asmc"):
-            config = configuration.scenario(trajectory, controller, preset=preset)
+            config = configuration.scenario(name, controller, preset=preset)
             if rate is not None:
                 config = config.with_values(sim={"control_rate": rate})
             if engine != config.plant.engine:
                 config = configuration.revalidate(config.with_values(plant={"engine": engine}))
-            configs[trajectory, controller] = config
+            configs[name, controller] = config
     return configs
 
 
-def reproduce(preset: str = "paper", progress: bool = False, engine: str = "model",
+def reproduce(preset: str = "paper", progress: bool = False,
+              scenarios: tuple[str, ...] = ("line", "eight"), *, engine: str = "model",
               rate: float | None = None, simulator=None) -> dict:
-    """(trajectory, controller) -> Run for the four cases of Table 1.
+    """(scenario, controller) -> Run for each scenario with SMC and ASMC.
 
-    ``simulator(config, progress)`` runs a config on its plant (the CLI's
-    ``wmr_asmc.plants.simulate``); without it only the model engine runs.
+    One progress bar over the simulated time of all runs, named after the
+    run in progress.  ``simulator(config, progress)`` runs a config on its
+    plant (the CLI's ``wmr_asmc.plants.simulate``); without it only the
+    model engine runs.
     """
+    if simulator is None:
+        if engine != "model":
+            raise ConfigError(f"plant.engine = {engine!r}: run it through the wmr-asmc "
+                              "command line")
+        simulator = simulate
+    configs = cases(preset, engine, rate, scenarios)
+    total = sum(config.scenario.duration for config in configs.values())
+    suffix = "" if engine == "model" else f" ({engine})"
     runs = {}
-    for case, config in cases(preset, engine, rate).items():
-        if progress:
-            print(f"{case[0]} / {case[1]} ({engine}):", file=sys.stderr)
-        if simulator is None:
-            if engine != "model":
-                raise ConfigError(f"plant.engine = {engine!r}: run it through the wmr-asmc "
-                                  "command line")
-            runs[case] = simulate(config, progress=progress)
-        else:
-            runs[case] = simulator(config, progress=progress)
+    with Progress(total, "s", "table1", enabled=progress) as bar:
+        for (name, controller), config in configs.items():
+            bar.set_item(f"{name}/{controller}{suffix}")
+            offset = bar.done
+            runs[name, controller] = simulator(
+                config, progress=lambda reached, offset=offset: bar.set_done(offset + reached))
+            bar.set_done(offset + config.scenario.duration)
     return runs
 
 
@@ -114,8 +122,10 @@ def run(args: argparse.Namespace) -> int:
     if args.plant != "model":
         return _run_beside(args)
     preset = args.preset or "paper"
-    runs = reproduce(preset, progress=not args.quiet)
-    measured = {case: metrics.tracking_metrics(result.table) for case, result in runs.items()}
+    scenarios = ("line", "eight", "payload") if args.out is not None else ("line", "eight")
+    runs = reproduce(preset, progress=not args.quiet, scenarios=scenarios)
+    measured = {case: metrics.tracking_metrics(result.table) for case, result in runs.items()
+                if case[0] != "payload"}
     print(f"Table 1 (preset {preset}; theta_e wrapped; chatter = mean |v_r - v| "
           "as the paper defines it; torque TV = real chattering)")
     print(format_table(measured))
@@ -127,14 +137,13 @@ def run(args: argparse.Namespace) -> int:
             {"trajectory": t, "controller": c, "metrics": m,
              "paper": PAPER_TABLE1[t, c]} for (t, c), m in measured.items()])
         for (trajectory, controller), result in runs.items():
+            if trajectory == "payload":
+                continue
             output.write_csv(args.out / f"{trajectory}_{controller}.csv", names.CSV_COLUMNS,
                              result.data)
-        for trajectory in ("line", "eight"):
-            pair = {c: runs[trajectory, c] for c in ("smc", "asmc")}
-            figures.write_figures(pair, args.out, f"fig_{trajectory}")
-        payload = {c: simulate(configuration.scenario("payload", c, preset=args.preset))
-                   for c in ("smc", "asmc")}
-        figures.write_figures(payload, args.out, "fig_payload")
+        for name in scenarios:
+            pair = {c: runs[name, c] for c in ("smc", "asmc")}
+            figures.write_figures(pair, args.out, f"fig_{name}")
         print(f"figures and data written to {args.out}")
     return 0
 
@@ -145,8 +154,9 @@ def _run_beside(args: argparse.Namespace) -> int:
     simulator = getattr(args, "plants", None)
     simulator = simulator.simulate if simulator is not None else None
     progress = not args.quiet
-    model_runs = reproduce(preset, progress, "model", PHYSICS_RATE)
-    other_runs = reproduce(preset, progress, args.plant, PHYSICS_RATE, simulator)
+    model_runs = reproduce(preset, progress, rate=PHYSICS_RATE)
+    other_runs = reproduce(preset, progress, engine=args.plant, rate=PHYSICS_RATE,
+                           simulator=simulator)
     measured = {case: metrics.tracking_metrics(run.table) for case, run in model_runs.items()}
     other = {case: metrics.tracking_metrics(run.table) for case, run in other_runs.items()}
     label = {"mujoco": "MuJoCo"}.get(args.plant, args.plant)

@@ -67,8 +67,9 @@ def _scenario_row(name: str, controller: str, engine: str, run) -> str:
 
 def block(progress: bool = False, simulate=plants.simulate) -> str:
     """The README block's text (runs every simulation it reports)."""
-    model_runs = table1.reproduce(PRESET, progress, "model", table1.PHYSICS_RATE)
-    physical_runs = table1.reproduce(PRESET, progress, "mujoco", table1.PHYSICS_RATE, simulate)
+    model_runs = table1.reproduce(PRESET, progress, rate=table1.PHYSICS_RATE)
+    physical_runs = table1.reproduce(PRESET, progress, engine="mujoco",
+                                     rate=table1.PHYSICS_RATE, simulator=simulate)
     measured = {case: metrics.tracking_metrics(run.table) for case, run in model_runs.items()}
     physical = {case: metrics.tracking_metrics(run.table)
                 for case, run in physical_runs.items()}

@@ -8,6 +8,7 @@ beside ``physics`` and so cannot import it; the CLI hands them
 from __future__ import annotations
 
 import importlib
+from typing import Callable
 
 from wmr_asmc.model.parameters import Config
 
@@ -17,8 +18,11 @@ __all__ = ["simulate", "write_figures", "ENGINE_MODULES"]
 ENGINE_MODULES = {"model": "wmr_asmc.sim.simulate", "mujoco": "wmr_asmc.physics.simulate"}
 
 
-def simulate(config: Config, progress: bool = False):
-    """Run ``config`` on its plant; the result has ``data``, ``columns`` and ``table``."""
+def simulate(config: Config, progress: Callable[[float], None] | None = None):
+    """Run ``config`` on its plant; the result has ``data``, ``columns`` and ``table``.
+
+    ``progress``, when given, is called with the simulated time reached [s].
+    """
     module = importlib.import_module(ENGINE_MODULES[config.plant.engine])
     return module.simulate(config, progress=progress)
 

@@ -1,1 +1,1 @@
-"""Helpers shared by several test modules (imported as ``helpers.<module>``)."""
+"""Helpers shared by several test modules (never import one test module from another)."""
