@@ -3,13 +3,17 @@ MuJoCo actuator equals the model's forward motor model, the voltage limit."""
 
 from __future__ import annotations
 
-import mujoco
 import numpy as np
 import pytest
 
 from wmr_asmc.model import config as configuration
 from wmr_asmc.model import functions
 from wmr_asmc.physics import robot
+
+# After wmr_asmc.physics, which picks MuJoCo's offscreen OpenGL backend (EGL)
+# before MuJoCo is first imported; imported first, a later render test in the
+# same process would find no context.
+import mujoco  # noqa: E402
 
 
 def _compiled(config):
