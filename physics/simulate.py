@@ -273,7 +273,7 @@ def _simulate(mujoco, config: Config, progress: Callable[[float], None] | None,
             push[0], push[1], push[5] = push_force * c, push_force * s, \
                 inertia * disturbance[k, j, 1]
             mj_step(model, data)
-        if progress is not None and (k % _PROGRESS_SAMPLES == 0 or k == samples - 2):
+        if progress is not None and ((k + 1) % _PROGRESS_SAMPLES == 0 or k == samples - 2):
             progress(times[k + 1])
     unstable = [int(data.warning[w].number) for w in (mujoco.mjtWarning.mjWARN_BADQACC,
                                                       mujoco.mjtWarning.mjWARN_BADQPOS,
