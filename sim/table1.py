@@ -22,8 +22,8 @@ from wmr_asmc.util.progress import Progress
 from . import metrics
 from .simulate import simulate
 
-__all__ = ["add_arguments", "run", "PAPER_TABLE1", "reproduce", "cases", "format_table",
-           "PHYSICS_RATE"]
+__all__ = ["add_arguments", "run", "PAPER_TABLE1", "reproduce", "cases", "simulate_all",
+           "format_table", "PHYSICS_RATE"]
 
 #: Spec section 7 (paper Table 1, MATLAB/Simulink, gains unknown).
 PAPER_TABLE1 = {
@@ -77,21 +77,28 @@ def reproduce(preset: str = "paper", progress: bool = False,
     plant (the CLI's ``wmr_asmc.plants.simulate``); without it only the
     model engine runs.
     """
-    if simulator is None:
-        if engine != "model":
-            raise ConfigError(f"plant.engine = {engine!r}: run it through the wmr-asmc "
-                              "command line")
-        simulator = simulate
-    configs = cases(preset, engine, rate, scenarios)
+    if simulator is None and engine != "model":
+        raise ConfigError(f"plant.engine = {engine!r}: run it through the wmr-asmc "
+                          "command line")
+    return simulate_all(cases(preset, engine, rate, scenarios), simulator or simulate,
+                        progress, "" if engine == "model" else f" ({engine})")
+
+
+def simulate_all(configs: dict, simulator=simulate, progress: bool = False,
+                 suffix: str = "", description: str = "table1") -> dict:
+    """name -> Run of each config by ``simulator(config, progress=callable)``,
+    under one progress bar over their simulated time, named after the run in
+    progress (its name and ``suffix``)."""
     total = sum(config.scenario.duration for config in configs.values())
-    suffix = "" if engine == "model" else f" ({engine})"
     runs = {}
-    with Progress(total, "s", "table1", enabled=progress) as bar:
-        for (name, controller), config in configs.items():
-            bar.set_item(f"{name}/{controller}{suffix}")
+    with Progress(total, "s", description, enabled=progress) as bar:
+        for name, config in configs.items():
+            label = "/".join(name) if isinstance(name, tuple) else str(name)
+            bar.set_item(f"{label}{suffix}")
             offset = bar.done
-            runs[name, controller] = simulator(
-                config, progress=lambda reached, offset=offset: bar.set_done(offset + reached))
+            runs[name] = simulator(config, progress=(
+                lambda reached, offset=offset: bar.set_done(offset + reached))
+                if progress else None)
             bar.set_done(offset + config.scenario.duration)
     return runs
 

@@ -85,8 +85,10 @@ def block(progress: bool = False, simulate=plants.simulate) -> str:
     for controller in ("smc", "asmc"):
         lines.append(_scenario_row("eight", controller, "mujoco",
                                    physical_runs["eight", controller]))
-    for (name, controller, engine), config in scenario_configs().items():
-        lines.append(_scenario_row(name, controller, engine, simulate(config, progress)))
+    scenario_runs = table1.simulate_all(scenario_configs(), simulate, progress,
+                                        description="physics_report")
+    for (name, controller, engine), run in scenario_runs.items():
+        lines.append(_scenario_row(name, controller, engine, run))
     patch = configuration.scenario("eight-patch").plant
     bump = configuration.scenario("eight-bump").plant
     payload = configuration.scenario("payload", preset=PRESET)

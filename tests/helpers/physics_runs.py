@@ -16,8 +16,9 @@ def simulate_physics(config):
 
 
 @functools.lru_cache(maxsize=None)
-def simulate_any(config, progress: bool = False):
-    """The run of ``config`` on its own plant engine, cached (the CLI's dispatch)."""
+def simulate_any(config, progress=None):
+    """The run of ``config`` on its own plant engine, cached (the CLI's
+    dispatch; ``progress`` is not reported)."""
     from wmr_asmc import plants
 
     if config.plant.engine == "mujoco":
