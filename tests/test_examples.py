@@ -49,7 +49,9 @@ def test_examples_simulate_runs_each_file(tmp_path, name):
     table = out / f"{loaded.scenario.trajectory}_{loaded.scenario.controller}.csv"
     with table.open() as handle:
         rows = list(csv.reader(handle))
-    assert rows[0] == list(names.CSV_COLUMNS)
+    # The MuJoCo plant adds each wheel's slip (README, "The MuJoCo plant").
+    slip = ["slip_r", "slip_l"] if loaded.plant.engine == "mujoco" else []
+    assert rows[0] == list(names.CSV_COLUMNS) + slip
     assert len(rows) - 1 == round(SHORT / loaded.sim.dt) + 1
     assert float(rows[-1][0]) == pytest.approx(SHORT)
 
