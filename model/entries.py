@@ -52,9 +52,10 @@ class Key:
     """One configuration key ``[section] name``.
 
     ``kind`` is ``real``, ``integer`` (a whole number), ``pair`` (two
-    reals), ``triple`` (three reals), ``bool``, ``text`` or ``choice``.  ``default`` holds for every preset
-    unless ``presets`` names another value for one; ``trajectories`` gives the
-    value used when the user sets none, per ``scenario.trajectory``.
+    reals), ``triple`` (three reals), ``bool``, ``text`` or ``choice``.
+    ``default`` holds for every preset unless ``presets`` names another value
+    for one; ``trajectories`` gives the value used when the user sets none,
+    per ``scenario.trajectory``.
     """
 
     section: str
