@@ -182,6 +182,20 @@ def _table_scores(config: Config, jobs: list[tuple[RunSample, str]]) -> list[dic
     return [scores_of(*c_run(config, sample, controller)) for sample, controller in jobs]
 
 
+def mujoco_series(config: Config, sample: RunSample, controller: str) -> np.ndarray:
+    """Per-sample rows (:data:`SERIES_COLUMNS`) of one run on the MuJoCo robot."""
+    from .physics_backend import physics_run
+
+    _, rows, truth = physics_run(config, sample, controller)
+    return _series(rows, truth)
+
+
+def _mujoco_scores(config: Config, jobs: list[tuple[RunSample, str]]) -> list[dict[str, float]]:
+    from .physics_backend import physics_run
+
+    return [scores_of(*physics_run(config, sample, controller)) for sample, controller in jobs]
+
+
 #: Simulators a campaign can run on, by the name ``--backend`` takes:
 #: name -> (numbers of many runs, per-sample series of one run).
 #: "c" is the C simulator's batch mode (its series, for replays and plots,
@@ -189,14 +203,19 @@ def _table_scores(config: Config, jobs: list[tuple[RunSample, str]]) -> list[dic
 #: rows by the metrics Functions in CasADi (slower, the cross-check);
 #: "python" is the CasADi rollout of the same period Function.
 BACKENDS = {"c": (_c_scores, c_series), "c-table": (_table_scores, c_series),
-            "python": (_python_scores, python_series)}
+            "python": (_python_scores, python_series),
+            # The MuJoCo robot instead of the model's plant (sweep --plant mujoco).
+            "mujoco": (_mujoco_scores, mujoco_series)}
 #: The simulator behind every campaign run unless told otherwise (one line).
 BACKEND = "c"
 
 
 def check(config: Config, backend: str | None = None) -> None:
     """Raise ConfigError now if ``backend`` cannot run ``config`` (before any run)."""
-    if (backend or BACKEND) != "python":
+    if (backend or BACKEND) == "mujoco":
+        from wmr_asmc.model import config as configuration
+        configuration.revalidate(config.with_values(plant={"engine": "mujoco"}))
+    elif (backend or BACKEND) != "python":
         c_simulator.input_text(config.with_values(sim={"control_rate": 1000.0}))
 
 

@@ -20,14 +20,14 @@ from .entries import Key, Range
 from .parameters import SECTION_TYPES, Config, ConfigError, Scenario
 
 __all__ = ["Field", "SCHEMA", "PRESETS", "SCENARIOS", "load", "from_mapping", "from_toml",
-           "scenario"]
+           "scenario", "revalidate"]
 
 
 @dataclass(frozen=True)
 class Field:
     """How one key is checked: its kind and the allowed interval."""
 
-    kind: str                   # "real", "bool", "text", "choice", "pair", "triple"
+    kind: str                   # "real", "integer", "bool", "text", "choice", "pair", "triple"
     low: float = -math.inf
     high: float = math.inf
     low_open: bool = False      # True: value must be > low, else >= low
@@ -48,7 +48,8 @@ class Field:
         if self.kind == "choice":
             return "one of " + ", ".join(f'"{c}"' for c in self.choices)
         interval = Range(self.low, self.high, self.low_open).text()
-        count = {"pair": "2 numbers each in ", "triple": "3 numbers each in "}.get(self.kind, "a number in ")
+        count = {"pair": "2 numbers each in ", "triple": "3 numbers each in ",
+                 "integer": "a whole number in "}.get(self.kind, "a number in ")
         return count + interval + (f" {self.unit}" if self.unit else "")
 
     def check(self, key: str, value: Any) -> Any:
@@ -65,6 +66,11 @@ class Field:
             if not isinstance(value, (list, tuple)) or len(value) != size:
                 raise ConfigError(f"{key} = {value!r}: must be {self.describe()}")
             return tuple(self._number(key, item) for item in value)
+        if self.kind == "integer":
+            if isinstance(value, bool) or not isinstance(value, int) \
+                    or not Range(self.low, self.high, self.low_open).contains(value):
+                raise ConfigError(f"{key} = {value!r}: must be {self.describe()}")
+            return value
         return self._number(key, value)
 
     def _number(self, key: str, value: Any) -> float:
@@ -104,7 +110,18 @@ SCENARIOS: dict[str, dict[str, dict[str, Any]]] = {
     "line-undisturbed": {"scenario": {"trajectory": "line", "disturbance": False}},
     "eight-undisturbed": {"scenario": {"trajectory": "eight", "disturbance": False}},
     "eight-realistic": {"preset": "realistic", "scenario": {"trajectory": "eight"}},
+    # Only a physics engine has these: they run on the MuJoCo plant (realistic
+    # preset: the MuJoCo plant needs bounded motor voltages).
+    "eight-patch": {"preset": "realistic", "plant": {"engine": "mujoco", "patch": True},
+                    "scenario": {"trajectory": "eight"}, "sim": {"control_rate": 1000.0}},
+    "eight-bump": {"preset": "realistic", "plant": {"engine": "mujoco", "bump": True},
+                   "scenario": {"trajectory": "eight"}, "sim": {"control_rate": 1000.0}},
 }
+
+#: Plant keys only the MuJoCo engine reads, with the value that means "off":
+#: set on the model engine they would silently do nothing, so they are errors.
+_MUJOCO_ONLY = {"patch": False, "bump": False, "position_noise": 0.0, "heading_noise": 0.0,
+                "velocity_noise": 0.0}
 
 
 def from_mapping(data: dict[str, Any]) -> Config:
@@ -140,9 +157,17 @@ def from_mapping(data: dict[str, Any]) -> Config:
     return config
 
 
+def revalidate(config: Config) -> Config:
+    """``config`` after the checks that involve several keys (for a Config
+    changed in code, e.g. by a command-line override); raises ConfigError."""
+    _check_consistency(config)
+    return config
+
+
 def _check_consistency(config: Config) -> None:
     """Checks that involve more than one key."""
     sim = config.sim
+    _check_plant(config)
     if sim.control_rate > 0:
         ratio = (1.0 / sim.control_rate) / sim.dt
         if abs(ratio - round(ratio)) > 1e-9 * max(1.0, ratio) or round(ratio) < 1:
@@ -162,6 +187,37 @@ def _check_consistency(config: Config) -> None:
             from_expressions(config.reference.x, config.reference.y)
         except ValueError as error:
             raise ConfigError(str(error)) from None
+
+
+def _check_plant(config: Config) -> None:
+    """The plant engine's keys against each other and the robot."""
+    plant, scenario = config.plant, config.scenario
+    if plant.engine != "mujoco":
+        for key, off in _MUJOCO_ONLY.items():
+            if getattr(plant, key) != off:
+                raise ConfigError(f"plant.{key} = {getattr(plant, key)!r}: needs "
+                                  'plant.engine = "mujoco" (the model engine has no floor or sensors)')
+    if plant.engine == "mujoco" and config.motor.voltage_limit <= 0:
+        raise ConfigError('motor.voltage_limit = 0: plant.engine = "mujoco" needs bounded motor '
+                          "voltages (unbounded ones ask a physical robot for kN wheel forces "
+                          'and tip it over); set motor.voltage_limit > 0 or preset = "realistic"')
+    if plant.engine == "mujoco" and scenario.payload:
+        # The MuJoCo payload is a body: positive mass, and its own yaw inertia
+        # factor I - factor m offset^2 must stay positive.
+        if scenario.payload_factor < 0:
+            raise ConfigError(f"scenario.payload_factor = {scenario.payload_factor:g}: "
+                              'plant.engine = "mujoco" adds a payload body; must be >= 0')
+        reach = math.sqrt(config.robot.inertia * plant.inertia_scale
+                          / (config.robot.mass * plant.mass_scale))
+        if abs(plant.payload_offset) >= reach:
+            raise ConfigError(f"plant.payload_offset = {plant.payload_offset:g}: a payload of "
+                              "payload_factor m that far from the axle alone has more than "
+                              f"payload_factor I of yaw inertia; must be in (-{reach:.4g}, "
+                              f"{reach:.4g}) m")
+    for key in ("patch_x", "patch_y"):
+        low, high = getattr(plant, key)
+        if not low < high:
+            raise ConfigError(f"plant.{key} = {[low, high]}: must be [low, high] with low < high")
 
 
 def from_toml(text: str, source: str = "<string>") -> Config:

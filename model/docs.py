@@ -67,7 +67,8 @@ def _range(key: Key) -> str:
         return "text (an expression in t)"
     if key.kind == "choice":
         return ", ".join(f'`"{choice}"`' for choice in key.choices)
-    count = {"pair": "2 numbers, each in ", "triple": "3 numbers, each in "}.get(key.kind, "")
+    count = {"pair": "2 numbers, each in ", "triple": "3 numbers, each in ",
+             "integer": "a whole number in "}.get(key.kind, "")
     return count + key.range.text()
 
 

@@ -39,19 +39,23 @@ class Range:
         return low_inside and self.high <= outer.high
 
     def text(self) -> str:
-        """``(0, 10000]``: the form every error message and the docs show."""
+        """``(0, 10000]``: the form every error message and the docs show
+        (bounds given as Python ints, those of a whole-number key, in full)."""
         opening = "(" if self.low_open else "["
-        return f"{opening}{self.low:g}, {self.high:g}]".replace("inf]", "inf)")
+        low, high = (str(bound) if isinstance(bound, int) else f"{bound:g}"
+                     for bound in (self.low, self.high))
+        return f"{opening}{low}, {high}]".replace("inf]", "inf)")
 
 
 @dataclass(frozen=True)
 class Key:
     """One configuration key ``[section] name``.
 
-    ``kind`` is ``real``, ``pair`` (two reals), ``triple`` (three reals),
-    ``bool``, ``text`` or ``choice``.  ``default`` holds for every preset
-    unless ``presets`` names another value for one; ``trajectories`` gives the
-    value used when the user sets none, per ``scenario.trajectory``.
+    ``kind`` is ``real``, ``integer`` (a whole number), ``pair`` (two
+    reals), ``triple`` (three reals), ``bool``, ``text`` or ``choice``.
+    ``default`` holds for every preset unless ``presets`` names another value
+    for one; ``trajectories`` gives the value used when the user sets none,
+    per ``scenario.trajectory``.
     """
 
     section: str

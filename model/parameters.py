@@ -15,7 +15,7 @@ from dataclasses import field, make_dataclass, replace
 
 from . import names, table
 from .entries import Source, Vector
-from .table import CONTROLLERS, PRESET_NAMES, TRAJECTORIES
+from .table import CONTROLLERS, ENGINES, PRESET_NAMES, TRAJECTORIES
 
 __all__ = [
     "ConfigError",
@@ -33,6 +33,7 @@ __all__ = [
     "SECTION_TYPES",
     "TRAJECTORIES",
     "CONTROLLERS",
+    "ENGINES",
 ]
 
 
@@ -45,7 +46,7 @@ class ConfigError(ValueError):
 
 
 _TYPES = {"real": float, "pair": tuple[float, float], "triple": tuple[float, float, float],
-          "bool": bool, "text": str, "choice": str}
+          "integer": int, "bool": bool, "text": str, "choice": str}
 
 
 def _section_type(section):

@@ -23,7 +23,8 @@ from __future__ import annotations
 
 from .entries import Element, Key, Range, Section, Source, Vector
 
-__all__ = ["PRESET_NAMES", "CONTROLLERS", "ADAPTIVE_LAWS", "TRAJECTORIES", "SECTIONS",
+__all__ = ["PRESET_NAMES", "CONTROLLERS", "ADAPTIVE_LAWS", "TRAJECTORIES", "ENGINES",
+           "SECTIONS",
            "POSE_LIMIT", "VELOCITY_LIMIT", "ACCELERATION_LIMIT", "STATE_LIMIT", "PARAMETER_LIMIT",
            "POSE", "VELOCITY", "PLANT_STATE", "REFERENCE", "TRACKING_ERROR", "WHEELS",
            "CONTROLLER_STATE", "CONTROLLER_PARAMETERS", "PLANT_PARAMETERS",
@@ -40,6 +41,8 @@ CONTROLLERS = ("smc", "asmc")
 ADAPTIVE_LAWS = ("paper", "sigma", "e_modification", "dead_zone", "projection")
 #: Reference trajectories (``scenario.trajectory``).
 TRAJECTORIES = ("line", "eight", "expression")
+#: Plants a run simulates (``plant.engine``): the model's equations or the MuJoCo robot.
+ENGINES = ("model", "mujoco")
 
 # -- guard limits of the generated step's inputs -------------------------
 #: Largest accepted |x|, |y| [m] and |theta| [rad].
@@ -146,11 +149,47 @@ SECTIONS = (
             (0.0, 0.0), "m, rad", "0 = unbounded", range=_nonnegative(1e6),
             presets={"realistic": (2.0, 2.0)}),
     )),
-    Section("plant", "Plant", "The true world, as far as it differs from the nominal model.", (
+    Section("plant", "Plant", "The true world, as far as it differs from the nominal model. "
+            '`engine` picks the plant: "model", the equations (2)-(50) integrated by RK4, or '
+            '"mujoco", a rigid-body robot with wheel-ground contact in the MuJoCo physics '
+            "engine; the keys after `engine` describe that robot, its floor and its sensors, "
+            "and only the MuJoCo plant reads them.", (
         Key("plant", "mass_scale", "real", "true m / nominal m (the controller keeps the "
             "nominal)", 1.0, range=_positive(100.0)),
         Key("plant", "inertia_scale", "real", "true I / nominal I", 1.0,
             range=_positive(100.0)),
+        Key("plant", "engine", "choice", "the plant: the model's equations or the MuJoCo "
+            "robot (contacts, friction, slip)", "model", choices=ENGINES),
+        Key("plant", "friction", "real", "wheel-ground sliding friction coefficient mu",
+            1.0, range=_positive(100.0)),
+        Key("plant", "casters", "integer", "passive ball casters: 1 (front) or 2 (front and "
+            "back)", 2, range=Range(1, 2)),
+        Key("plant", "wheel_mass", "real", "mass of each wheel (part of robot.mass)", 0.2,
+            "kg", range=_positive(1e3)),
+        Key("plant", "patch", "bool", "a low-friction patch on the floor", False,
+            note="true needs engine = \"mujoco\""),
+        Key("plant", "patch_friction", "real", "mu on the patch", 0.2, range=_positive(100.0)),
+        Key("plant", "patch_x", "pair", "extent [low, high] of the patch in x, low < high",
+            (2.2, 2.8), "m", range=Range(-1e6, 1e6)),
+        Key("plant", "patch_y", "pair", "extent [low, high] of the patch in y, low < high",
+            (-5.0, 5.0), "m", range=Range(-1e6, 1e6)),
+        Key("plant", "bump", "bool", "a ridge across the floor, along y", False,
+            note="true needs engine = \"mujoco\""),
+        Key("plant", "bump_height", "real", "how far the ridge stands out of the floor",
+            0.005, "m", range=_positive(1.0)),
+        Key("plant", "bump_x", "real", "the ridge runs along y at this x", -2.5, "m",
+            range=Range(-1e6, 1e6)),
+        Key("plant", "payload_offset", "real", "centre of mass of the scenario.payload body "
+            "ahead of the axle (behind: < 0); |offset| < sqrt(I / m)", 0.05, "m",
+            range=Range(-10.0, 10.0)),
+        Key("plant", "position_noise", "real", "standard deviation of the measured x and y",
+            0.0, "m", "> 0 needs engine = \"mujoco\"", range=_nonnegative(10.0)),
+        Key("plant", "heading_noise", "real", "standard deviation of the measured theta",
+            0.0, "rad", "> 0 needs engine = \"mujoco\"", range=_nonnegative(10.0)),
+        Key("plant", "velocity_noise", "real", "standard deviation of the measured v and w",
+            0.0, "m/s, rad/s", "> 0 needs engine = \"mujoco\"", range=_nonnegative(100.0)),
+        Key("plant", "noise_seed", "integer", "seed of the measurement noise", 0,
+            range=Range(0, 2**63 - 1)),
     )),
     Section("reference", "Reference",
             'User-given reference x_r(t), y_r(t), used when scenario.trajectory = "expression".', (

@@ -33,7 +33,7 @@ def _string(text: str) -> str:
 
 
 def value_text(value: Any) -> str:
-    """One TOML value: ``true``, ``5.0``, ``[1.0, 1.0]``, ``"t"``.
+    """One TOML value: ``true``, ``2``, ``5.0``, ``[1.0, 1.0]``, ``"t"``.
 
     Floats are written with :func:`repr`, the shortest text that reads back
     to the same double.
@@ -44,8 +44,10 @@ def value_text(value: Any) -> str:
         return _string(value)
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(value_text(item) for item in value) + "]"
-    if isinstance(value, (int, float)):
-        value = float(value)
+    if isinstance(value, int):
+        # A Python int is a TOML integer (an ``integer`` key refuses 2.0).
+        return str(value)
+    if isinstance(value, float):
         if not math.isfinite(value):
             raise ValueError(f"{value!r}: a configuration value is always finite")
         return repr(value)

@@ -2,8 +2,9 @@
 # Install what wmr-asmc needs on a fresh Debian machine, only what is missing:
 # from Debian, the C and C++ compilers, CMake, the ARM toolchain, QEMU, clang
 # with its sanitizer and libFuzzer runtimes, valgrind, LLVM (llvm-mca and
-# llvm-objdump for the MCU cycle estimate), and Python with venv; then a
-# Python venv .venv with the project and its test/plot/cluster extras.
+# llvm-objdump for the MCU cycle estimate), Mesa's EGL, and Python with venv;
+# then a Python venv .venv with the project and its test/plot/cluster/physics
+# extras (physics: MuJoCo, the physical plant of `--plant mujoco`).
 # Safe to run repeatedly.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -19,7 +20,9 @@ install() {
 }
 
 missing=()
-for package in gcc g++ make cmake gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm clang valgrind llvm; do
+# libegl1, libegl-mesa0, libgl1-mesa-dri: offscreen rendering of MuJoCo frames (EGL, llvmpipe).
+for package in gcc g++ make cmake gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm \
+    clang valgrind llvm libegl1 libegl-mesa0 libgl1-mesa-dri; do
   dpkg -s "$package" >/dev/null 2>&1 || missing+=("$package")
 done
 python=${PYTHON:-python3}
@@ -38,6 +41,6 @@ fi
 stamp=.venv/.installed
 if [ ! -f "$stamp" ] || [ pyproject.toml -nt "$stamp" ]; then
   .venv/bin/python -m pip install -q --upgrade pip
-  .venv/bin/python -m pip install -q -e ".[test,plot,cluster]"
+  .venv/bin/python -m pip install -q -e ".[test,plot,cluster,physics]"
   touch "$stamp"
 fi

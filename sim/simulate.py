@@ -47,6 +47,11 @@ class Run:
     truth: np.ndarray | None = None  #: (samples, len(TRUTH))
 
     @property
+    def columns(self) -> tuple[str, ...]:
+        """Names of the columns of :attr:`data` (spec section 8)."""
+        return tuple(names.CSV_COLUMNS)
+
+    @property
     def table(self) -> dict[str, np.ndarray]:
         """CSV columns by name, and the truth entries as ``truth_<name>``."""
         table = {name: self.data[:, i] for i, name in enumerate(names.CSV_COLUMNS)}

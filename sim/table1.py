@@ -3,7 +3,9 @@
 Both trajectories, both controllers, the default gains (README, "Gains").
 The paper's "chatter" is mean |v_r - v|, a velocity error; the real chattering
 of the control signal (total variation of the torques per second) is printed
-beside it.
+beside it.  With ``--plant mujoco`` the MuJoCo robot's rows (controller at
+1 kHz, ``realistic`` preset unless told otherwise) stand beside the model's
+rows for the same preset and rate.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ import argparse
 from pathlib import Path
 
 from wmr_asmc.model import config as configuration
+from wmr_asmc.model.parameters import ENGINES, Config, ConfigError
 
 from wmr_asmc.util import files as output
 from wmr_asmc.util.progress import Progress
@@ -19,7 +22,8 @@ from wmr_asmc.util.progress import Progress
 from . import metrics
 from .simulate import simulate
 
-__all__ = ["add_arguments", "run", "PAPER_TABLE1", "reproduce"]
+__all__ = ["add_arguments", "run", "PAPER_TABLE1", "reproduce", "cases", "simulate_all",
+           "format_table", "PHYSICS_RATE"]
 
 #: Spec section 7 (paper Table 1, MATLAB/Simulink, gains unknown).
 PAPER_TABLE1 = {
@@ -33,46 +37,89 @@ PAPER_TABLE1 = {
                         "mse": 0.748006, "chatter": 0.061435},
 }
 _COLUMNS = ["x_e", "y_e", "theta_e", "mse", "chatter"]
+#: Controller rate of the MuJoCo comparison (and of the model rows beside it) [Hz].
+PHYSICS_RATE = 1000.0
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--preset", choices=sorted(configuration.PRESETS), default="paper")
+    parser.add_argument("--preset", choices=sorted(configuration.PRESETS), default=None,
+                        help='default "paper"; "realistic" with --plant mujoco')
+    parser.add_argument("--plant", choices=ENGINES, default="model",
+                        help='"mujoco": add the MuJoCo robot\'s rows beside the model\'s')
     parser.add_argument("--out", type=Path,
                         help="also write table1.json, the CSVs and the figures here")
     parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
+def cases(preset: str = "paper", engine: str = "model", rate: float | None = None,
+          scenarios: tuple[str, ...] = ("line", "eight")) -> dict[tuple[str, str], Config]:
+    """(scenario, controller) -> Config of each scenario with SMC and ASMC on
+    ``engine``, the controller at ``rate`` Hz (None: the scenario's own)."""
+    configs = {}
+    for name in scenarios:
+        for controller in ("smc", "asmc"):
+            config = configuration.scenario(name, controller, preset=preset)
+            if rate is not None:
+                config = config.with_values(sim={"control_rate": rate})
+            if engine != config.plant.engine:
+                config = configuration.revalidate(config.with_values(plant={"engine": engine}))
+            configs[name, controller] = config
+    return configs
+
+
 def reproduce(preset: str = "paper", progress: bool = False,
-              scenarios: tuple[str, ...] = ("line", "eight")) -> dict:
+              scenarios: tuple[str, ...] = ("line", "eight"), *, engine: str = "model",
+              rate: float | None = None, simulator=None) -> dict:
     """(scenario, controller) -> Run for each scenario with SMC and ASMC.
 
     One progress bar over the simulated time of all runs, named after the
-    run in progress.
+    run in progress.  ``simulator(config, progress)`` runs a config on its
+    plant (the CLI's ``wmr_asmc.plants.simulate``); without it only the
+    model engine runs.
     """
-    configs = {(name, controller): configuration.scenario(name, controller, preset=preset)
-               for name in scenarios for controller in ("smc", "asmc")}
+    if simulator is None and engine != "model":
+        raise ConfigError(f"plant.engine = {engine!r}: run it through the wmr-asmc "
+                          "command line")
+    return simulate_all(cases(preset, engine, rate, scenarios), simulator or simulate,
+                        progress, "" if engine == "model" else f" ({engine})")
+
+
+def simulate_all(configs: dict, simulator=simulate, progress: bool = False,
+                 suffix: str = "", description: str = "table1") -> dict:
+    """name -> Run of each config by ``simulator(config, progress=callable)``,
+    under one progress bar over their simulated time, named after the run in
+    progress (its name and ``suffix``)."""
     total = sum(config.scenario.duration for config in configs.values())
     runs = {}
-    with Progress(total, "s", "table1", enabled=progress) as bar:
-        for (name, controller), config in configs.items():
-            bar.set_item(f"{name}/{controller}")
+    with Progress(total, "s", description, enabled=progress) as bar:
+        for name, config in configs.items():
+            label = "/".join(name) if isinstance(name, tuple) else str(name)
+            bar.set_item(f"{label}{suffix}")
             offset = bar.done
-            runs[name, controller] = simulate(
-                config, progress=lambda reached, offset=offset: bar.set_done(offset + reached))
+            runs[name] = simulator(config, progress=(
+                lambda reached, offset=offset: bar.set_done(offset + reached))
+                if progress else None)
             bar.set_done(offset + config.scenario.duration)
     return runs
 
 
-def format_table(measured: dict) -> str:
-    """Markdown table: ours and the paper's, case by case."""
+def format_table(measured: dict, beside: dict | None = None) -> str:
+    """Markdown table: ours and the paper's, case by case.
+
+    ``beside`` maps a source label (e.g. "MuJoCo") to more measured rows of
+    the same cases, printed under ours.
+    """
     header = ("| case | ctrl | source | " + " | ".join(_COLUMNS)
               + " | rms | torque TV [N m/s] | final error |")
     lines = [header, "|" + "---|" * (header.count("|") - 1)]
     for (trajectory, controller), values in measured.items():
-        ours = " | ".join(f"{values[c]:.6f}" for c in _COLUMNS)
-        lines.append(f"| {trajectory} | {controller.upper()} | wmr-asmc | {ours} | "
-                     f"{values['rms']:.6f} | {values['torque_variation']:.4f} | "
-                     f"{values['final_error']:.2e} |")
+        sources = [("wmr-asmc", values)] + [(label, rows[trajectory, controller])
+                                            for label, rows in (beside or {}).items()]
+        for label, row in sources:
+            numbers = " | ".join(f"{row[c]:.6f}" for c in _COLUMNS)
+            lines.append(f"| {trajectory} | {controller.upper()} | {label} | {numbers} | "
+                         f"{row['rms']:.6f} | {row['torque_variation']:.4f} | "
+                         f"{row['final_error']:.2e} |")
         paper = PAPER_TABLE1[trajectory, controller]
         lines.append(f"| {trajectory} | {controller.upper()} | paper | "
                      + " | ".join(f"{paper[c]:.6f}" for c in _COLUMNS) + " | – | – | – |")
@@ -80,11 +127,14 @@ def format_table(measured: dict) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.plant != "model":
+        return _run_beside(args)
+    preset = args.preset or "paper"
     scenarios = ("line", "eight", "payload") if args.out is not None else ("line", "eight")
-    runs = reproduce(args.preset, progress=not args.quiet, scenarios=scenarios)
+    runs = reproduce(preset, progress=not args.quiet, scenarios=scenarios)
     measured = {case: metrics.tracking_metrics(result.table) for case, result in runs.items()
                 if case[0] != "payload"}
-    print(f"Table 1 (preset {args.preset}; theta_e wrapped; chatter = mean |v_r - v| "
+    print(f"Table 1 (preset {preset}; theta_e wrapped; chatter = mean |v_r - v| "
           "as the paper defines it; torque TV = real chattering)")
     print(format_table(measured))
     if args.out is not None:
@@ -103,4 +153,31 @@ def run(args: argparse.Namespace) -> int:
             pair = {c: runs[name, c] for c in ("smc", "asmc")}
             figures.write_figures(pair, args.out, f"fig_{name}")
         print(f"figures and data written to {args.out}")
+    return 0
+
+
+def _run_beside(args: argparse.Namespace) -> int:
+    """Table 1 with the rows of another plant beside the model's (same preset and rate)."""
+    preset = args.preset or "realistic"
+    simulator = getattr(args, "plants", None)
+    simulator = simulator.simulate if simulator is not None else None
+    progress = not args.quiet
+    model_runs = reproduce(preset, progress, rate=PHYSICS_RATE)
+    other_runs = reproduce(preset, progress, engine=args.plant, rate=PHYSICS_RATE,
+                           simulator=simulator)
+    measured = {case: metrics.tracking_metrics(run.table) for case, run in model_runs.items()}
+    other = {case: metrics.tracking_metrics(run.table) for case, run in other_runs.items()}
+    label = {"mujoco": "MuJoCo"}.get(args.plant, args.plant)
+    print(f"Table 1 (preset {preset}, controller at {PHYSICS_RATE:g} Hz; wmr-asmc = the "
+          f"model's plant, {label} = the physical robot; theta_e wrapped; chatter = "
+          "mean |v_r - v|; torque TV = real chattering)")
+    print(format_table(measured, {label: other}))
+    if args.out is not None:
+        output.write_json(args.out / "table1.json", [
+            {"trajectory": t, "controller": c, "metrics": m, args.plant: other[t, c],
+             "paper": PAPER_TABLE1[t, c]} for (t, c), m in measured.items()])
+        for (trajectory, controller), result in other_runs.items():
+            output.write_csv(args.out / f"{trajectory}_{controller}_{args.plant}.csv",
+                             list(result.columns), result.data)
+        print(f"data written to {args.out}")
     return 0

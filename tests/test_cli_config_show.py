@@ -13,6 +13,7 @@ import pytest
 
 from wmr_asmc import cli, version
 from wmr_asmc.model import config, table
+from wmr_asmc.model.parameters import ConfigError
 
 ROOT = version._generated_directory().parent
 
@@ -26,9 +27,16 @@ def shown(capsys, *arguments) -> str:
 def test_cli_config_show_named_scenario_loads_back_the_same(capsys, name):
     for controller in table.CONTROLLERS:
         for preset in table.PRESET_NAMES:
-            text = shown(capsys, "--scenario", name, "--controller", controller,
-                         "--preset", preset)
-            assert config.from_toml(text) == config.scenario(name, controller, preset)
+            arguments = ["--scenario", name, "--controller", controller, "--preset", preset]
+            try:
+                expected = config.scenario(name, controller, preset)
+            except ConfigError as error:
+                # e.g. a MuJoCo scenario on the paper preset's unbounded motors:
+                # the verb refuses what the loader refuses, as bad input.
+                assert cli.main(["config", "--show", *arguments]) == 2
+                assert str(error) in capsys.readouterr().err
+                continue
+            assert config.from_toml(shown(capsys, *arguments)) == expected
 
 
 def test_cli_config_show_file_round_trips_awkward_values(capsys, tmp_path):

@@ -52,7 +52,7 @@ def test_config_validation_numeric_key_out_of_range_names_key_and_range(key):
     for value in bad_values(kind, good, low, low_open):
         message = rejection(key, value)
         opening, low_shown, high_shown, closing = interval(message)
-        if kind == "real" and math.isfinite(value):
+        if kind == "real" and math.isfinite(value) or kind == "integer" and value == int(value):
             inside = (value > low_shown if opening == "(" else value >= low_shown) \
                 and (value < high_shown if closing == ")" else value <= high_shown)
             assert not inside, f"{value} rejected but inside the range shown: {message}"
@@ -68,14 +68,20 @@ def test_config_validation_numeric_key_accepts_edge_of_range(key):
     if low is None or key in ("sim.dt", "sim.control_rate", "scenario.duration"):
         return      # their edges interact with other keys: tested below
     edge = low + 1e-3 if low_open else low
-    config.from_toml(toml_with(key, edge if kind == "real" else with_element(good, 0, edge)))
+    if kind == "integer":
+        edge = low + 1 if low_open else low
+    scalar = kind in ("real", "integer")
+    config.from_toml(toml_with(key, edge if scalar else with_element(good, 0, edge)))
 
 
 @pytest.mark.parametrize("key", sorted(NUMERIC))
 def test_config_validation_numeric_key_wrong_type(key):
     kind, good, _, _ = NUMERIC[key]
-    wrong = ["five", True] if kind == "real" else ["five", 1.0, list(good) + [1.0], list(good)[:-1]]
-    if kind != "real":
+    scalar = kind in ("real", "integer")
+    wrong = ["five", True] if scalar else ["five", 1.0, list(good) + [1.0], list(good)[:-1]]
+    if kind == "integer":
+        wrong.append(float(good))       # TOML 2.0 is a float, not a whole number
+    if not scalar:
         wrong.append(with_element(good, 0, "five"))
     for value in wrong:
         message = rejection(key, value)

@@ -37,7 +37,7 @@ def test_docs_configuration_rows_match_the_loader():
                     if line.startswith(f"| `{section}.{name}` |")]
             row = rows[-1] if rows else None      # the "Keys" table comes last
             assert row is not None, f"{section}.{name} missing from the reference"
-            if field.kind in ("real", "pair", "triple"):
+            if field.kind in ("real", "integer", "pair", "triple"):
                 allowed = row.rstrip(" |").split(" | ")[-1]
                 shown = re.search(r"[\[(]-?[0-9.e+]+, [0-9.e+]+[\])]", allowed)
                 assert shown and shown.group(0) in field.describe(), (row, field.describe())

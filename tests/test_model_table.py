@@ -66,7 +66,7 @@ def test_model_table_guarded_vectors_guard_every_element():
 def test_model_table_every_key_and_parameter_is_documented():
     for key in KEYS.values():
         assert key.doc, key.dotted
-        assert (key.range is not None) == (key.kind in ("real", "pair", "triple")), key.dotted
+        assert (key.range is not None) == (key.kind in ("real", "integer", "pair", "triple")), key.dotted
         for preset in table.PRESET_NAMES:
             value = key.default_for(preset)
             if key.range is not None:

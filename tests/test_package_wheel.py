@@ -111,3 +111,14 @@ def test_package_wheel_version_and_config_show(installed):
     assert done.returncode == 0, done.stderr
     from wmr_asmc.model import config
     assert config.from_toml(done.stdout) == config.scenario("eight-realistic")
+
+
+def test_package_wheel_runs_simulate_on_the_mujoco_plant(installed):
+    # The controller library is compiled from the installed generated/ and
+    # physics/c/ into the cache.
+    done = _run(installed, "simulate", "--scenario", "eight-patch", "--controller", "smc",
+                "--out", "physical", "--quiet")
+    assert done.returncode == 0, done.stderr
+    header = (installed[1] / "physical" / "eight_smc.csv").read_text().split("\n", 1)[0]
+    assert header.endswith(",slip_r,slip_l")
+    assert list(Path(installed[2]["WMR_ASMC_CACHE"]).glob("physics_controller_smc_*.so"))

@@ -14,7 +14,7 @@ __all__ = ["NUMERIC", "CHOICES", "BOOLEANS", "TEXTS", "toml_value", "toml_with",
            "with_element", "bad_values"]
 
 #: key -> (kind, a good value, lower bound, lower bound excluded?, a wrong-type value)
-#: kind "real", "pair", "triple": the lower bound is checked exactly at its edge.
+#: kind "real", "integer", "pair", "triple": the lower bound is checked exactly at its edge.
 NUMERIC = {
     "robot.mass": ("real", 5.0, 0.0, True),
     "robot.inertia": ("real", 2.5, 0.0, True),
@@ -41,6 +41,19 @@ NUMERIC = {
     "safety.integral_limit": ("pair", [0.0, 0.0], 0.0, False),  # 0 = unbounded
     "plant.mass_scale": ("real", 1.0, 0.0, True),
     "plant.inertia_scale": ("real", 1.0, 0.0, True),
+    "plant.friction": ("real", 1.0, 0.0, True),                 # mu > 0
+    "plant.casters": ("integer", 2, 1, False),                  # 1 or 2 casters
+    "plant.wheel_mass": ("real", 0.2, 0.0, True),
+    "plant.patch_friction": ("real", 0.2, 0.0, True),
+    "plant.patch_x": ("pair", [2.2, 2.8], None, False),         # anywhere on the floor
+    "plant.patch_y": ("pair", [-5.0, 5.0], None, False),
+    "plant.bump_height": ("real", 0.005, 0.0, True),
+    "plant.bump_x": ("real", -2.5, None, False),
+    "plant.payload_offset": ("real", 0.05, None, False),        # ahead (> 0) or behind
+    "plant.position_noise": ("real", 0.0, 0.0, False),          # standard deviations >= 0
+    "plant.heading_noise": ("real", 0.0, 0.0, False),
+    "plant.velocity_noise": ("real", 0.0, 0.0, False),
+    "plant.noise_seed": ("integer", 0, 0, False),               # any seed >= 0
     "scenario.duration": ("real", 1.0, 0.0, True),
     "scenario.q0": ("triple", [0.0, 0.0, 0.0], None, False),    # any finite posture
     "scenario.disturbance_amplitude": ("real", 0.5, 0.0, False),
@@ -54,8 +67,10 @@ CHOICES = {
     "scenario.trajectory": ("line", "eight"),
     "scenario.controller": ("smc", "asmc"),
     "adaptive.law": ("paper", "projection"),
+    "plant.engine": ("model", "mujoco"),
 }
-BOOLEANS = ["safety.anti_windup", "scenario.disturbance", "scenario.payload"]
+BOOLEANS = ["safety.anti_windup", "scenario.disturbance", "scenario.payload", "plant.patch",
+            "plant.bump"]
 TEXTS = ["reference.x", "reference.y"]
 
 
@@ -85,7 +100,10 @@ def with_element(good, index, value):
 
 
 def bad_values(kind, good, low, low_open):
-    """Out-of-range values: at or below the lower edge, not finite."""
+    """Out-of-range values: at or below the lower edge, not finite (whole
+    numbers: below the lower edge, or not whole)."""
+    if kind == "integer":
+        return [low - 1, low + 0.5]
     if kind == "real":
         values = [float("nan"), float("inf")]
         if low is not None:
