@@ -233,11 +233,8 @@ def _check_consistency(config: Config) -> None:
             f"scenario.duration = {config.scenario.duration:g}: must be a whole number of "
             f"sample periods ({config.sample_period:g} s), or the run would end early")
     if config.scenario.trajectory == "expression":
-        from .reference import from_expressions
-        try:
-            from_expressions(config.reference.x, config.reference.y)
-        except ValueError as error:
-            raise ConfigError(str(error)) from None
+        from .reference import check_finite
+        check_finite(config.reference.x, config.reference.y, config.scenario.duration)
 
 
 def from_toml(text: str, source: str = "<string>") -> Config:

@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, fields, replace
 
+from wmr_asmc.util.errors import InputError
+
 from . import names
 
 __all__ = [
@@ -34,7 +36,7 @@ TRAJECTORIES = ("line", "eight", "expression")
 CONTROLLERS = ("smc", "asmc")
 
 
-class ConfigError(ValueError):
+class ConfigError(InputError):
     """A configuration value is missing, of the wrong type or out of range.
 
     The message always names the dotted key (``robot.mass``) and the allowed

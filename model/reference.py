@@ -10,14 +10,22 @@ from __future__ import annotations
 import math
 
 import casadi as ca
+import numpy as np
+
+from .expression import parse
+from .parameters import ConfigError
 
 __all__ = ["from_position", "line", "eight", "from_expressions", "build", "build_named", "LINE",
-           "EIGHT"]
+           "EIGHT", "derivatives", "check_finite", "OUTPUTS", "GRID_POINTS"]
 
 #: Spec section 6: straight line x_r = 1, y_r = 0.25 t.
 LINE = {"x0": 1.0, "speed": 0.25, "heading": math.pi / 2}
 #: Spec section 6: Gerono lemniscate of amplitude A [m] and rate Omega [rad/s].
 EIGHT = {"amplitude": 5.0, "rate": 2 * math.pi / 60}
+
+
+#: Rows of the reference Function's output, in order.
+OUTPUTS = ("x_r", "y_r", "theta_r", "v_r", "w_r", "dv_r/dt", "dw_r/dt")
 
 
 def _derivative(expression: ca.SX, t: ca.SX) -> ca.SX:
@@ -59,30 +67,61 @@ def eight(name: str = "wmr_reference_eight") -> ca.Function:
                          amplitude * ca.sin(phase) * ca.cos(phase))
 
 
-_ALLOWED = {name: getattr(ca, name) for name in (
-    "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh",
-    "exp", "log", "sqrt", "fabs", "fmin", "fmax", "power")}
-_ALLOWED.update(pi=math.pi, e=math.e)
-
-
 def from_expressions(x_text: str, y_text: str,
                      name: str = "wmr_reference_expression") -> ca.Function:
-    """Reference from user text such as ``"5*sin(0.1*t)"`` in the variable t.
+    """Reference from user text such as ``"5*sin(0.1*t)"`` in the variable t [s].
 
-    Only arithmetic, the functions in ``_ALLOWED`` and t are available.
+    The texts are parsed by :func:`model.expression.parse` (a whitelist
+    grammar, never executed); a text outside it raises
+    :class:`model.expression.ExpressionError` naming the key and the column.
     """
     t = ca.SX.sym("t")
-    scope = dict(_ALLOWED, t=t)
-    parts = []
-    for label, text in (("reference.x", x_text), ("reference.y", y_text)):
-        if "__" in text:
-            raise ValueError(f"{label} = {text!r}: may not contain '__'")
-        try:
-            value = eval(compile(text, label, "eval"), {"__builtins__": {}}, scope)  # noqa: S307
-        except Exception as error:  # any parse or name error is the user's to fix
-            raise ValueError(f"{label} = {text!r}: not an expression in t: {error}") from None
-        parts.append(ca.SX(value) + 0 * t)
-    return from_position(name, t, *parts)
+    return from_position(name, t, parse(x_text, "reference.x", t),
+                         parse(y_text, "reference.y", t))
+
+
+def derivatives(x_text: str, y_text: str, order: int = 3) -> ca.Function:
+    """``f(t) -> (x_r, x_r', ..., y_r, y_r', ...)``, derivatives up to ``order``."""
+    t = ca.SX.sym("t")
+    rows = []
+    for key, text in (("reference.x", x_text), ("reference.y", y_text)):
+        value = parse(text, key, t)
+        for _ in range(order + 1):
+            rows.append(value)
+            value = _derivative(value, t)
+    return ca.Function("wmr_reference_derivatives", [t], [ca.vertcat(*rows)])
+
+
+#: Most points of the finiteness grid of :func:`check_finite`.
+GRID_POINTS = 20001
+_CHECKED_NAMES = [f"d^{order}{axis}/dt^{order}" if order else axis
+                  for axis in ("x_r", "y_r") for order in range(4)]
+
+
+def check_finite(x_text: str, y_text: str, duration: float,
+                 points: int = GRID_POINTS) -> None:
+    """Raise ConfigError unless the reference is finite on a grid over [0, duration].
+
+    Checked: x_r, y_r and their first three derivatives, and every output of
+    the reference Function (theta_r, v_r, w_r and the rates of v_r, w_r, which
+    divide by the speed), at ``points`` evenly spaced times including both
+    ends [s].  The message names the quantity and the first time it fails.
+    """
+    times = np.linspace(0.0, float(duration), int(points))
+    checks = [(derivatives(x_text, y_text), _CHECKED_NAMES),
+              (from_expressions(x_text, y_text), list(OUTPUTS))]
+    with np.errstate(all="ignore"):
+        for function, labels in checks:
+            values = np.asarray(function.map(times.size)(times.reshape(1, -1)))
+            bad = ~np.isfinite(values)
+            if bad.any():
+                column = int(np.argmax(bad.any(axis=0)))
+                row = int(np.argmax(bad[:, column]))
+                raise ConfigError(
+                    f"reference.x = {x_text!r}, reference.y = {y_text!r}: {labels[row]} is "
+                    f"{values[row, column]} at t = {times[column]:.9g} s; the reference, its "
+                    f"first three derivatives and its rates (speed nonzero) must be finite "
+                    f"on [0, {duration:g}] s")
 
 
 def build(config) -> ca.Function:
