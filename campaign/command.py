@@ -1,15 +1,19 @@
 """``wmr-asmc sweep``: Monte Carlo campaign over parameter uncertainty.
 
 ``wmr-asmc sweep --config FILE --runs N --seed S --out DIR [--workers K]
-[--scheduler ADDRESS] [--plot]`` writes ``DIR/runs.csv`` (two rows per run:
-SMC and ASMC on the same sampled world) and ``DIR/summary.json``;
-``--replay SEED`` re-runs one run from its seed alone and also writes its
-per-sample series ``DIR/replay_<controller>.csv``.
+[--scheduler ADDRESS | --scheduler-file PATH] [--plot]`` writes
+``DIR/runs.csv`` (two rows per run: SMC and ASMC on the same sampled world,
+streamed in run order as runs finish), ``DIR/summary.json`` and
+``DIR/manifest.json``; ``--replay SEED`` re-runs one run from its seed alone
+into ``DIR/replay/SEED/`` (its runs.csv rows and per-sample series
+``replay_<controller>.csv``), never touching the campaign's files.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import dataclasses
 import sys
 import time
 from pathlib import Path
@@ -20,8 +24,9 @@ from wmr_asmc.model import config as configuration
 from wmr_asmc.model.parameters import CONTROLLERS, ConfigError
 from wmr_asmc.util import files as output
 from wmr_asmc.util.arguments import positive_int
+from wmr_asmc.util.destination import Destination
 
-from . import backend, runner, summary
+from . import backend, cluster, runner, summary
 from .sampling import Ranges, draw
 
 __all__ = ["add_arguments", "run"]
@@ -38,6 +43,16 @@ def _seed(text: str) -> int:
     return value
 
 
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not 0 < value <= 3600:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a number of seconds in (0, 3600]")
+    return value
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", type=Path, required=True,
                         help="TOML scenario file (spec section 8): the nominal world")
@@ -47,16 +62,38 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", type=Path, required=True, help="output directory")
     parser.add_argument("--workers", type=positive_int, default=None,
                         help="local worker processes (default: all cores)")
-    parser.add_argument("--scheduler", metavar="ADDRESS", default=None,
-                        help="run on an existing Dask cluster, e.g. tcp://127.0.0.1:8786")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                       help="run on an existing Dask cluster, e.g. tcp://127.0.0.1:8786")
+    where.add_argument("--scheduler-file", metavar="PATH", type=Path, default=None,
+                       help="run on the Dask cluster named in this scheduler file "
+                            "(dask scheduler --scheduler-file, dask-mpi, dask-jobqueue)")
+    parser.add_argument("--connect-timeout", type=_seconds, default=cluster.CONNECT_TIMEOUT,
+                        metavar="SECONDS",
+                        help="give up reaching the scheduler after this long (default "
+                             "%(default)g s)")
+    parser.add_argument("--worker-timeout", type=_seconds, default=cluster.WORKER_TIMEOUT,
+                        metavar="SECONDS",
+                        help="give up waiting for a first Dask worker after this long "
+                             "(default %(default)g s)")
     parser.add_argument("--replay", type=_seed, metavar="SEED", default=None,
-                        help="re-run the one run with this run seed (from runs.csv)")
+                        help="re-run the one run with this run seed (from runs.csv); "
+                             "writes under OUT/replay/SEED/ only")
     parser.add_argument("--backend", choices=sorted(backend.BACKENDS), default=backend.BACKEND,
                         help="simulator: the generated C simulator (default) or the Python "
                              "rollout (sensor noise drawn differently, so other numbers)")
     parser.add_argument("--plot", action="store_true",
                         help="also write metric_distributions.png and worst_path.png")
     parser.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
+
+
+#: Every file a campaign writes into its --out, in some mode.
+FAMILY = ["runs.csv", "summary.json", "metric_distributions.png", "worst_path.png"]
+#: Every file a replay writes into OUT/replay/SEED/, in some mode.
+REPLAY_FAMILY = ["runs.csv", "replay_smc.csv", "replay_asmc.csv", "worst_path.png"]
+#: Bytes of one runs.csv row, an upper bound.
+_ROW_BYTES = 1200
+_PLOT_BYTES = 3_000_000
 
 
 def _series_tables(config, seed: int, simulator: str) -> dict[str, dict[str, np.ndarray]]:
@@ -68,59 +105,96 @@ def _series_tables(config, seed: int, simulator: str) -> dict[str, dict[str, np.
     return tables
 
 
+def _command(args) -> list[str]:
+    return getattr(args, "command_line", ["wmr-asmc", "sweep"])
+
+
+def _effective(config) -> dict:
+    return dataclasses.asdict(config)
+
+
 def run(args: argparse.Namespace) -> int:
     # Everything is validated before anything is written: a bad config leaves
     # an earlier campaign's files as they were.
     config = configuration.load(args.config)
     backend.check(config, args.backend)
+    if args.scheduler is not None:
+        cluster.parse_address(args.scheduler)
     if args.replay is not None:
         return _replay(config, args)
-    started = time.perf_counter()
-    rows = runner.run_campaign(config, args.runs, args.seed, workers=args.workers,
-                               scheduler=args.scheduler, progress=not args.quiet,
-                               simulator=args.backend)
-    elapsed = time.perf_counter() - started
-    content = summary.summarise(rows, config_path=str(args.config), seed=args.seed,
-                                runs=args.runs, out=str(args.out),
-                                ranges=Ranges().describe(),
-                                backend_name=args.backend)
-    summary.write_runs(args.out / "runs.csv", rows)
-    summary.write_summary(args.out / "summary.json", content)
-    written = [args.out / "runs.csv", args.out / "summary.json"]
-    if args.plot:
-        from . import plots
-        written.append(plots.write_distributions(rows, args.out))
-        worst_seed = content["worst"]["seed"]
-        written.append(plots.write_worst_path(_series_tables(config, worst_seed, args.backend),
-                                              worst_seed, args.out))
+    expected = args.runs * len(CONTROLLERS) * _ROW_BYTES + (_PLOT_BYTES if args.plot else 0)
+    with Destination(args.out, expected_bytes=expected, command=_command(args),
+                     family=FAMILY) as out:
+        started = time.perf_counter()
+        with _cluster(args) as connected:
+            rows = runner.iterate_campaign(config, args.runs, args.seed, workers=args.workers,
+                                           cluster=connected, progress=not args.quiet,
+                                           simulator=args.backend)
+            accumulator = summary.Accumulator()
+            with summary.RunsStream(out.path("runs.csv")) as stream:
+                for row in rows:
+                    stream.write(row)
+                    accumulator.add(row)
+                stream.commit()
+        elapsed = time.perf_counter() - started
+        content = accumulator.result(config_path=str(args.config), seed=args.seed,
+                                     runs=args.runs, out=str(args.out),
+                                     ranges=Ranges().describe(), backend_name=args.backend)
+        summary.write_summary(out.path("summary.json"), content)
+        if args.plot:
+            from . import plots
+            plots.write_distributions(summary.read_runs(args.out / "runs.csv"), args.out)
+            out.path("metric_distributions.png")
+            worst_seed = content["worst"]["seed"]
+            plots.write_worst_path(_series_tables(config, worst_seed, args.backend),
+                                   worst_seed, args.out)
+            out.path("worst_path.png")
+        out.finish(config=_effective(config), seed=args.seed, runs=args.runs,
+                   backend=args.backend)
     for kind in CONTROLLERS:
         entry = content["controllers"][kind]
+        rate = entry["convergence_rate"]
         print(f"{kind.upper():5s} converged {entry['converged']}/{entry['runs']} "
-              f"({entry['convergence_rate']:.1%}), median mse "
+              f"({rate:.1%}), {entry['runs'] - entry['finite']} diverged, median mse "
               f"{entry['percentiles']['mse']['p50']}", file=sys.stderr)
     print(f"{args.runs} runs x {len(CONTROLLERS)} controllers in {elapsed:.1f} s",
           file=sys.stderr)
-    for path in written:
-        print(path)
+    for name in out.written:
+        print(args.out / name)
     return 0
 
 
+@contextlib.contextmanager
+def _cluster(args):
+    if args.scheduler is None and args.scheduler_file is None:
+        yield None
+        return
+    with cluster.connect(args.scheduler, args.scheduler_file,
+                         connect_timeout=args.connect_timeout,
+                         worker_timeout=args.worker_timeout) as connected:
+        yield connected
+
+
 def _replay(config, args: argparse.Namespace) -> int:
-    if args.scheduler:
-        raise ConfigError("--replay runs locally; drop --scheduler")
-    rows = runner.run_campaign(config, 1, 0, workers=1, progress=False, seeds=[args.replay],
-                               simulator=args.backend)
-    summary.write_runs(args.out / "runs.csv", rows)
-    written = [args.out / "runs.csv"]
-    tables = _series_tables(config, args.replay, args.backend)
-    for kind, table in tables.items():
-        path = args.out / f"replay_{kind}.csv"
-        names = backend.SERIES_COLUMNS
-        output.write_csv(path, names, np.column_stack([table[n] for n in names]))
-        written.append(path)
-    if args.plot:
-        from . import plots
-        written.append(plots.write_worst_path(tables, args.replay, args.out))
-    for path in written:
-        print(path)
+    if args.scheduler or args.scheduler_file:
+        raise ConfigError("--replay runs locally; drop --scheduler/--scheduler-file")
+    folder = args.out / "replay" / str(args.replay)
+    expected = 2 * config.scenario.duration / config.sim.dt * len(backend.SERIES_COLUMNS) * 25
+    with Destination(folder, expected_bytes=int(expected) + _PLOT_BYTES,
+                     command=_command(args), family=REPLAY_FAMILY) as out:
+        rows = runner.run_campaign(config, 1, 0, workers=1, progress=False,
+                                   seeds=[args.replay], simulator=args.backend)
+        summary.write_runs(out.path("runs.csv"), rows)
+        tables = _series_tables(config, args.replay, args.backend)
+        for kind, table in tables.items():
+            names = backend.SERIES_COLUMNS
+            output.write_csv(out.path(f"replay_{kind}.csv"), names,
+                             np.column_stack([table[n] for n in names]))
+        if args.plot:
+            from . import plots
+            plots.write_worst_path(tables, args.replay, folder)
+            out.path("worst_path.png")
+        out.finish(config=_effective(config), seed=args.replay, backend=args.backend)
+    for name in out.written:
+        print(folder / name)
     return 0

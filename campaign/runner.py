@@ -1,29 +1,41 @@
 """Run a campaign's simulations on local processes or on a Dask cluster.
 
 Work is cut into batches of runs; a batch is a pure function of the base
-config, the ranges and its runs' seeds, so where it runs (this process, a
-local process pool, a Dask worker) cannot change its numbers.  Results are
-put back in run order before anything is written.
+config, the ranges and its runs' indices and seeds, so where it runs (this
+process, a local process pool, a Dask worker) cannot change its numbers.
+
+Memory does not grow with the campaign: a run's parameters are drawn from its
+own seed when its batch is submitted (:func:`campaign.sampling.run_seed`),
+at most :data:`WINDOW_PER_WORKER` batches per worker are in flight, and rows
+are handed on in run order as soon as every earlier batch is done, so the
+caller can stream them to ``runs.csv`` (only the batches that finished
+ahead of an unfinished one wait, at most the window).
 """
 
 from __future__ import annotations
 
 import concurrent.futures
 import os
+import signal
 import sys
 import time
 import uuid
-from typing import Callable, Iterable
+from collections import deque
+from typing import Callable, Iterator
 
 from wmr_asmc.model.parameters import CONTROLLERS, Config
 
 from . import backend
-from .sampling import SAMPLED_COLUMNS, Ranges, RunSample, draw, run_seeds
+from .sampling import SAMPLED_COLUMNS, Ranges, RunSample, draw, run_seed
 
-__all__ = ["COLUMNS", "run_batch", "run_campaign", "Progress"]
+__all__ = ["COLUMNS", "run_batch", "run_campaign", "iterate_campaign", "Progress",
+           "WINDOW_PER_WORKER", "batch_size"]
 
 #: runs.csv columns, in order: the sampled run, the controller, its numbers.
 COLUMNS = SAMPLED_COLUMNS + ["controller"] + backend.METRIC_COLUMNS
+#: Batches in flight per worker (bounds memory; keeps every worker busy).
+WINDOW_PER_WORKER = 4
+_LARGEST_BATCH = 25
 
 
 def run_batch(config: Config, samples: list[RunSample], simulator: str | None = None) -> list[dict]:
@@ -32,6 +44,10 @@ def run_batch(config: Config, samples: list[RunSample], simulator: str | None = 
     scores = backend.run_many(config, jobs, simulator)
     return [{**sample.columns(), "controller": controller, **numbers}
             for (sample, controller), numbers in zip(jobs, scores)]
+
+
+def _draw_batch(config: Config, ranges: Ranges, indices: range, seeds) -> list[RunSample]:
+    return [draw(config, index, seeds(index), ranges) for index in indices]
 
 
 class Progress:
@@ -57,70 +73,136 @@ class Progress:
             print(file=self.stream, flush=True)
 
 
-def _batches(samples: list[RunSample], workers: int) -> list[list[RunSample]]:
-    # Several batches per worker keep the progress bar moving and the load balanced.
-    size = max(1, min(25, len(samples) // max(1, 4 * workers)))
-    return [samples[i:i + size] for i in range(0, len(samples), size)]
+def batch_size(runs: int, workers: int) -> int:
+    """Runs per batch: several batches per worker keep the bar moving and the load even."""
+    return max(1, min(_LARGEST_BATCH, runs // max(1, 4 * workers)))
 
 
-def _local(config, batches, workers, progress, simulator) -> Iterable[tuple[int, list[dict]]]:
+def _quiet_worker() -> None:
+    # Ctrl-C reaches the whole process group; the parent alone reports it.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _ordered(submit: Callable, wait_any: Callable, batches: Iterator[list[RunSample]],
+             window: int, progress: Progress) -> Iterator[dict]:
+    """Rows of ``batches`` in order, at most ``window`` batches submitted at once.
+
+    ``submit(batch) -> handle``; ``wait_any(handles) -> (done handle, rows)``.
+    """
+    pending: deque = deque()          # (handle, batch size) in submission order
+    finished: dict = {}
+    source = iter(batches)
+    exhausted = False
+    while True:
+        while not exhausted and len(pending) < window:
+            batch = next(source, None)
+            if batch is None:
+                exhausted = True
+                break
+            pending.append((submit(batch), len(batch)))
+        if not pending:
+            return
+        head = pending[0][0]
+        while head not in finished:
+            handle, rows = wait_any([h for h, _ in pending if h not in finished])
+            finished[handle] = rows
+        handle, count = pending.popleft()
+        progress.advance(count)
+        yield from finished.pop(handle)
+
+
+def _local(config, batches, workers, progress, simulator) -> Iterator[dict]:
     if workers == 1:
-        for index, batch in enumerate(batches):
+        for batch in batches:
             rows = run_batch(config, batch, simulator)
             progress.advance(len(batch))
-            yield index, rows
+            yield from rows
         return
-    with concurrent.futures.ProcessPoolExecutor(max_workers=workers) as pool:
-        futures = {pool.submit(run_batch, config, batch, simulator): index
-                   for index, batch in enumerate(batches)}
-        for future in concurrent.futures.as_completed(futures):
-            progress.advance(len(batches[futures[future]]))
-            yield futures[future], future.result()
+    with concurrent.futures.ProcessPoolExecutor(max_workers=workers,
+                                                initializer=_quiet_worker) as pool:
+        def wait_any(handles):
+            done, _ = concurrent.futures.wait(handles,
+                                              return_when=concurrent.futures.FIRST_COMPLETED)
+            future = next(iter(done))
+            return future, future.result()
+
+        try:
+            yield from _ordered(lambda batch: pool.submit(run_batch, config, batch, simulator),
+                                wait_any, batches, WINDOW_PER_WORKER * workers, progress)
+        except BaseException:
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
 
 
-def _dask(config, batches, address, progress, simulator) -> Iterable[tuple[int, list[dict]]]:
-    from dask.distributed import Client, as_completed
+def _dask(config, batches, cluster, progress, simulator) -> Iterator[dict]:
+    from dask.distributed import wait
+
+    from . import cluster as clusters
 
     # Keys unique to this campaign: two campaigns on one shared scheduler with
     # the same seeds must never be handed each other's results.
     campaign = uuid.uuid4().hex
-    with Client(address) as client:
-        futures = [client.submit(run_batch, config, batch, simulator, pure=False,
-                                 key=f"wmr-batch-{campaign}-{i}")
-                   for i, batch in enumerate(batches)]
-        order = {future.key: index for index, future in enumerate(futures)}
-        for future in as_completed(futures):
-            index = order[future.key]
-            rows = future.result()
-            progress.advance(len(batches[index]))
-            yield index, rows
+    client = cluster.client
+    counter = iter(range(sys.maxsize))
+
+    def submit(batch):
+        return client.submit(run_batch, config, batch, simulator, pure=False,
+                             key=f"wmr-batch-{campaign}-{next(counter)}")
+
+    def wait_any(handles):
+        done = wait(handles, return_when="FIRST_COMPLETED").done
+        future = next(iter(done))
+        return future, clusters.result(future)
+
+    yield from _ordered(submit, wait_any, batches,
+                        WINDOW_PER_WORKER * max(1, cluster.workers), progress)
+
+
+def iterate_campaign(config: Config, runs: int, seed: int, ranges: Ranges = Ranges(),
+                     workers: int | None = None, cluster=None, progress: bool = True,
+                     seeds: list[int] | None = None,
+                     simulator: str | None = None) -> Iterator[dict]:
+    """The runs.csv rows of a campaign, in run order (2 rows per run), as they finish.
+
+    Parameters
+    ----------
+    runs : number of sampled parameter sets (each simulated with both controllers)
+    seed : campaign seed S; run i uses :func:`campaign.sampling.run_seed` (S, i)
+    workers : local processes (default: all cores); ignored with ``cluster``
+    cluster : a connected :class:`campaign.cluster.Cluster` (Dask), or None
+    seeds : explicit run seeds instead of those derived from ``seed`` (replay)
+    simulator : name in :data:`campaign.backend.BACKENDS` (default: ``backend.BACKEND``)
+    """
+    simulator = simulator or backend.BACKEND
+    if seeds is not None:
+        runs = len(seeds)
+        seed_of = seeds.__getitem__
+    else:
+        def seed_of(index):
+            return run_seed(seed, index)
+    workers = workers or os.cpu_count() or 1
+    size = batch_size(runs, cluster.workers if cluster is not None else workers)
+    batches = (_draw_batch(config, ranges, range(start, min(runs, start + size)), seed_of)
+               for start in range(0, runs, size))
+    bar = Progress(runs, progress)
+    if cluster is not None:
+        return _dask(config, batches, cluster, bar, simulator)
+    return _local(config, batches, workers, bar, simulator)
 
 
 def run_campaign(config: Config, runs: int, seed: int, ranges: Ranges = Ranges(),
                  workers: int | None = None, scheduler: str | None = None,
                  progress: bool = True, seeds: list[int] | None = None,
                  simulator: str | None = None) -> list[dict]:
-    """All runs.csv rows of a campaign, in run order (2 rows per run).
+    """All runs.csv rows of a campaign in run order, in memory (small campaigns, tests).
 
-    Parameters
-    ----------
-    runs : number of sampled parameter sets (each simulated with both controllers)
-    seed : campaign seed S; run i uses :func:`campaign.sampling.run_seeds` (S)[i]
-    workers : local processes (default: all cores); ignored with ``scheduler``
-    scheduler : address of a running Dask scheduler, e.g. ``tcp://host:8786``
-    seeds : explicit run seeds instead of those derived from ``seed`` (replay)
-    simulator : name in :data:`campaign.backend.BACKENDS` (default: ``backend.BACKEND``)
+    ``scheduler``: address of a running Dask scheduler (connected with the
+    defaults of :func:`campaign.cluster.connect`).
     """
-    simulator = simulator or backend.BACKEND
-    if seeds is None:
-        seeds = run_seeds(seed, runs)
-    samples = [draw(config, index, run_seed, ranges) for index, run_seed in enumerate(seeds)]
-    workers = workers or os.cpu_count() or 1
-    batches = _batches(samples, workers)
-    bar = Progress(len(samples), progress)
-    source: Callable = _dask if scheduler else _local
-    results = source(config, batches, scheduler if scheduler else workers, bar, simulator)
-    ordered: list[list[dict] | None] = [None] * len(batches)
-    for index, rows in results:
-        ordered[index] = rows
-    return [row for rows in ordered for row in rows]
+    if scheduler:
+        from . import cluster as clusters
+        with clusters.connect(scheduler) as cluster:
+            return list(iterate_campaign(config, runs, seed, ranges, cluster=cluster,
+                                         progress=progress, seeds=seeds, simulator=simulator))
+    return list(iterate_campaign(config, runs, seed, ranges, workers=workers,
+                                 progress=progress, seeds=seeds, simulator=simulator))

@@ -22,7 +22,7 @@ import numpy as np
 
 from wmr_asmc.model.parameters import Config, ConfigError
 
-__all__ = ["Ranges", "RunSample", "run_seeds", "draw", "apply", "SAMPLED_COLUMNS",
+__all__ = ["Ranges", "RunSample", "run_seeds", "run_seed", "draw", "apply", "SAMPLED_COLUMNS",
            "CONTROL_RATES"]
 
 #: Candidate controller rates [Hz]; those whose period is not a whole multiple
@@ -82,10 +82,19 @@ SAMPLED_COLUMNS = list(RunSample.__dataclass_fields__)
 
 def run_seeds(seed: int, runs: int) -> list[int]:
     """Per-run 64-bit seeds of a campaign, independent of ``runs`` for each index."""
+    return [run_seed(seed, index) for index in range(runs)]
+
+
+def run_seed(seed: int, index: int) -> int:
+    """The 64-bit seed of run ``index`` of campaign ``seed``, computed alone.
+
+    ``SeedSequence(S).spawn(N)[i]`` is ``SeedSequence(S, spawn_key=(i,))``, so
+    a campaign never needs all N seeds at once.
+    """
     if seed < 0:
         raise ConfigError(f"--seed = {seed}: must be >= 0")
-    children = np.random.SeedSequence(seed).spawn(runs)
-    return [int(child.generate_state(1, np.uint64)[0]) for child in children]
+    child = np.random.SeedSequence(seed, spawn_key=(index,))
+    return int(child.generate_state(1, np.uint64)[0])
 
 
 def _rates(config: Config, ranges: Ranges) -> list[float]:

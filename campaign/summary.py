@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import csv
-import io
 import math
 import shlex
+from array import array
 
 import numpy as np
 
@@ -15,7 +15,7 @@ from wmr_asmc.util import files as output
 from . import backend
 from .runner import COLUMNS
 
-__all__ = ["write_runs", "read_runs", "summarise", "write_summary", "SUMMARY_METRICS", "PERCENTILES",
+__all__ = ["write_runs", "RunsStream", "Accumulator", "read_runs", "summarise", "write_summary", "SUMMARY_METRICS", "PERCENTILES",
            "replay_command"]
 
 #: Metrics whose distribution summary.json reports.
@@ -37,14 +37,33 @@ def _text(name: str, value) -> str:
     return repr(float(value))
 
 
-def write_runs(path, rows: list[dict]) -> None:
+def write_runs(path, rows) -> None:
     """runs.csv: header row, then one row per (run, controller)."""
-    buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(COLUMNS)
-    for row in rows:
-        writer.writerow([_text(name, row[name]) for name in COLUMNS])
-    output.atomic_write_text(path, buffer.getvalue())
+    with RunsStream(path) as stream:
+        for row in rows:
+            stream.write(row)
+        stream.commit()
+
+
+class RunsStream:
+    """runs.csv written row by row into a temporary file, renamed on :meth:`commit`
+    (the same bytes as :func:`write_runs`; without commit the old file stays)."""
+
+    def __init__(self, path):
+        self._csv = output.CsvStream(path, COLUMNS)
+        self._writer = csv.writer(self._csv.stream, lineterminator="\n")
+
+    def write(self, row: dict) -> None:
+        self._writer.writerow([_text(name, row[name]) for name in COLUMNS])
+
+    def commit(self) -> None:
+        self._csv.commit()
+
+    def __enter__(self) -> "RunsStream":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._csv.__exit__(*exc)
 
 
 def read_runs(path) -> list[dict]:
@@ -60,7 +79,8 @@ def read_runs(path) -> list[dict]:
 
 
 def replay_command(config_path: str, seed: int, out: str, simulator: str) -> str:
-    """The command that re-runs one run (both controllers) from its seed alone."""
+    """The command that re-runs one run (both controllers) from its seed alone;
+    it writes under ``out/replay/<seed>/`` and leaves the campaign's files alone."""
     words = ["wmr-asmc", "sweep", "--config", shlex.quote(str(config_path)),
              "--replay", str(seed), "--out", shlex.quote(str(out))]
     if simulator != backend.BACKEND:
@@ -77,76 +97,116 @@ def _percentiles(values: np.ndarray) -> dict[str, float | None]:
     return summary
 
 
-def _worst(rows: list[dict]) -> dict:
-    """The row with the largest final-window position error; a non-finite run is
-    worse than any finite one.  (Not the MSE: that mostly measures the sampled
+def _badness(row: dict) -> float:
+    """The worst row has the largest final-window position error; a non-finite run
+    is worse than any finite one.  (Not the MSE: that mostly measures the sampled
     start offset, which every controller pays in its first seconds.)"""
-    def badness(row):
-        error = row["final_position_error"]
-        return math.inf if not row["finite"] or not math.isfinite(error) else error
-    return max(rows, key=badness)
+    error = row["final_position_error"]
+    return math.inf if not row["finite"] or not math.isfinite(error) else error
 
 
-def summarise(rows: list[dict], *, config_path: str, seed: int, runs: int, out: str,
+class Accumulator:
+    """summary.json from runs.csv rows seen one at a time, in run order.
+
+    Keeps per controller one float per run for each of :data:`SUMMARY_METRICS`
+    (the percentiles are exact), the counts, the worst row and the paired
+    comparisons; never the rows themselves.
+    """
+
+    def __init__(self):
+        self.values = {kind: {name: array("d") for name in SUMMARY_METRICS}
+                       for kind in CONTROLLERS}
+        self.counts = {kind: {"runs": 0, "converged": 0, "finite": 0} for kind in CONTROLLERS}
+        self.worst: dict[str, dict | None] = dict.fromkeys(CONTROLLERS)
+        self.overall: dict | None = None
+        self.pairs = {"mse": [0, 0], "voltage_variation": [0, 0], "chatter": [0, 0]}
+        self._waiting: dict | None = None
+
+    def add(self, row: dict) -> None:
+        kind = row["controller"]
+        counts = self.counts[kind]
+        counts["runs"] += 1
+        counts["converged"] += row["converged"] == 1.0
+        counts["finite"] += row["finite"] == 1.0
+        for name in SUMMARY_METRICS:
+            self.values[kind][name].append(float(row[name]))
+        if self.worst[kind] is None or _badness(row) > _badness(self.worst[kind]):
+            self.worst[kind] = dict(row)
+        if self.overall is None or _badness(row) > _badness(self.overall):
+            self.overall = dict(row)
+        if kind == "smc":
+            self._waiting = row
+        elif self._waiting is not None:
+            for name, tally in self.pairs.items():
+                tally[0] += row[name] < self._waiting[name]
+                tally[1] += 1
+            self._waiting = None
+
+    def result(self, *, config_path: str, seed: int, runs: int, out: str, ranges: dict,
+               backend_name: str) -> dict:
+        controllers = {}
+        for kind in CONTROLLERS:
+            counts = self.counts[kind]
+            controllers[kind] = {
+                "runs": counts["runs"],
+                "converged": counts["converged"],
+                "convergence_rate": (counts["converged"] / counts["runs"]
+                                     if counts["runs"] else None),
+                "finite": counts["finite"],
+                "percentiles": {name: _percentiles(np.array(self.values[kind][name], dtype=float))
+                                for name in SUMMARY_METRICS},
+                "worst": _describe_worst(self.worst[kind], config_path, out, backend_name),
+            }
+        comparison = {f"asmc_lower_{name}_fraction": (lower / total if total else None)
+                      for name, (lower, total) in self.pairs.items()}
+        return {
+            "runs": runs,
+            "seed": seed,
+            "config": str(config_path),
+            "backend": backend_name,
+            "ranges": ranges,
+            "definitions": _DEFINITIONS,
+            "controllers": controllers,
+            "comparison": comparison,
+            "worst": {**_describe_worst(self.overall, config_path, out, backend_name),
+                      "controller": self.overall["controller"] if self.overall else None},
+        }
+
+
+_DEFINITIONS = {
+    "run": "one sampled parameter set, simulated with both controllers "
+           "(two rows of runs.csv, same world and same sensor noise)",
+    "converged": f"finite, and over the last {backend.FINAL_WINDOW:.0%} of the run "
+                 f"sqrt(x_e^2 + y_e^2) <= {backend.CONVERGED_POSITION:g} m and "
+                 f"|theta_e| <= {backend.CONVERGED_HEADING:g} rad (true error)",
+    "max_lyapunov": "max over samples of V = V1 + V2, V1 = (x_e^2 + y_e^2)/2 + "
+                    "(1 - cos theta_e)/k2, V2 = s's/2 + sum_i (Gamma_hat_i - "
+                    "Gamma*_i)^2/(2 rho_i) (ASMC; SMC: s's/2), Gamma*_i = max over "
+                    "the run of |delta_i|, delta = (E_true - E_nominal) tau + tau_d",
+    "max_gamma": "max over samples and channels of Gamma_hat_i (SMC: K)",
+    "worst": "largest final_position_error (max position error over the final "
+             "window); a non-finite run is worst",
+}
+
+
+def summarise(rows, *, config_path: str, seed: int, runs: int, out: str,
               ranges: dict, backend_name: str) -> dict:
     """summary.json content: convergence per controller, percentiles, worst runs."""
-    by_controller = {kind: [r for r in rows if r["controller"] == kind] for kind in CONTROLLERS}
-    controllers = {}
-    worst_rows = {}
-    for kind, kind_rows in by_controller.items():
-        converged = sum(1 for r in kind_rows if r["converged"] == 1.0)
-        finite = sum(1 for r in kind_rows if r["finite"] == 1.0)
-        worst = _worst(kind_rows)
-        worst_rows[kind] = worst
-        controllers[kind] = {
-            "runs": len(kind_rows),
-            "converged": converged,
-            "convergence_rate": converged / len(kind_rows) if kind_rows else None,
-            "finite": finite,
-            "percentiles": {name: _percentiles(np.array([r[name] for r in kind_rows]))
-                            for name in SUMMARY_METRICS},
-            "worst": _describe_worst(worst, config_path, out, backend_name),
-        }
-    pairs = list(zip(by_controller["smc"], by_controller["asmc"]))
-    comparison = {
-        "asmc_lower_mse_fraction": _fraction([a["mse"] < s["mse"] for s, a in pairs]),
-        "asmc_lower_voltage_variation_fraction":
-            _fraction([a["voltage_variation"] < s["voltage_variation"] for s, a in pairs]),
-        "asmc_lower_chatter_fraction": _fraction([a["chatter"] < s["chatter"] for s, a in pairs]),
-    }
-    overall = _worst(rows)
-    return {
-        "runs": runs,
-        "seed": seed,
-        "config": str(config_path),
-        "backend": backend_name,
-        "ranges": ranges,
-        "definitions": {
-            "run": "one sampled parameter set, simulated with both controllers "
-                   "(two rows of runs.csv, same world and same sensor noise)",
-            "converged": f"finite, and over the last {backend.FINAL_WINDOW:.0%} of the run "
-                         f"sqrt(x_e^2 + y_e^2) <= {backend.CONVERGED_POSITION:g} m and "
-                         f"|theta_e| <= {backend.CONVERGED_HEADING:g} rad (true error)",
-            "max_lyapunov": "max over samples of V = V1 + V2, V1 = (x_e^2 + y_e^2)/2 + "
-                            "(1 - cos theta_e)/k2, V2 = s's/2 + sum_i (Gamma_hat_i - "
-                            "Gamma*_i)^2/(2 rho_i) (ASMC; SMC: s's/2), Gamma*_i = max over "
-                            "the run of |delta_i|, delta = (E_true - E_nominal) tau + tau_d",
-            "max_gamma": "max over samples and channels of Gamma_hat_i (SMC: K)",
-            "worst": "largest final_position_error (max position error over the final "
-                     "window); a non-finite run is worst",
-        },
-        "controllers": controllers,
-        "comparison": comparison,
-        "worst": {**_describe_worst(overall, config_path, out, backend_name),
-                  "controller": overall["controller"]},
-    }
+    accumulator = Accumulator()
+    for row in rows:
+        accumulator.add(row)
+    return accumulator.result(config_path=config_path, seed=seed, runs=runs, out=out,
+                              ranges=ranges, backend_name=backend_name)
 
 
 def _fraction(flags: list[bool]) -> float | None:
     return sum(flags) / len(flags) if flags else None
 
 
-def _describe_worst(row: dict, config_path: str, out: str, simulator: str) -> dict:
+def _describe_worst(row: dict | None, config_path: str, out: str, simulator: str) -> dict:
+    if row is None:
+        return {"run": None, "seed": None, "mse": None, "final_position_error": None,
+                "converged": False, "replay": None}
     return {
         "run": int(row["run"]),
         "seed": int(row["seed"]),
@@ -154,8 +214,7 @@ def _describe_worst(row: dict, config_path: str, out: str, simulator: str) -> di
         "final_position_error": (row["final_position_error"]
                                  if math.isfinite(row["final_position_error"]) else None),
         "converged": bool(row["converged"] == 1.0),
-        "replay": replay_command(config_path, int(row["seed"]),
-                                 f"{out}/replay_{int(row['seed'])}", simulator),
+        "replay": replay_command(config_path, int(row["seed"]), out, simulator),
     }
 
 

@@ -1,21 +1,41 @@
-"""``wmr-asmc simulate``: one scenario to CSV, metrics JSON and (optionally) figures."""
+"""``wmr-asmc simulate``: one scenario to CSV, metrics JSON and (optionally) figures.
+
+Rows stream to the CSV as the simulation produces them (memory does not grow
+with the duration) and the figures get a decimated copy.  A run that
+diverges (:mod:`sim.divergence`) stops there: the CSV holds the rows before
+the divergence, the metrics JSON says ``"status": "diverged"`` and
+``"diverged_at"``, and the verb fails with exit status 3 after writing them.
+"""
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import math
 import sys
 from pathlib import Path
+
+import numpy as np
 
 from wmr_asmc.model import config as configuration
 from wmr_asmc.model import names
 from wmr_asmc.model.parameters import CONTROLLERS, Config
-
 from wmr_asmc.util import files as output
+from wmr_asmc.util.destination import Destination
+from wmr_asmc.util.errors import RunFailure
 
 from . import metrics
-from .simulate import simulate
+from .divergence import first_divergence
+from .simulate import Run, chunks
 
-__all__ = ["add_arguments", "run", "resolve_config"]
+__all__ = ["add_arguments", "run", "resolve_config", "output_stem", "FIGURE_POINTS",
+           "expected_bytes"]
+
+#: Most rows a figure keeps (evenly decimated; the CSV keeps every row).
+FIGURE_POINTS = 20000
+#: Bytes of one CSV value as written (%.17g plus the comma), an upper bound.
+_VALUE_BYTES = 25
+_FIGURE_BYTES = 2_000_000
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -40,23 +60,84 @@ def resolve_config(args: argparse.Namespace) -> Config:
     return configuration.scenario(args.scenario, args.controller)
 
 
+def output_stem(args: argparse.Namespace, config: Config) -> str:
+    """``<scenario>_<controller>`` for a named scenario (``payload_asmc``), else
+    ``<trajectory>_<controller>``: two scenarios never write the same files."""
+    name = args.scenario if args.scenario is not None else config.scenario.trajectory
+    return f"{name}_{config.scenario.controller}"
+
+
+def _samples(config: Config) -> int:
+    return int(round(config.scenario.duration / config.sample_period)) + 1
+
+
+def expected_bytes(config: Config, plot: bool) -> int:
+    """A bound on what one simulate run writes [bytes]."""
+    return _samples(config) * len(names.CSV_COLUMNS) * _VALUE_BYTES + (_FIGURE_BYTES if plot
+                                                                       else 0) + 10_000
+
+
 def run(args: argparse.Namespace) -> int:
     config = resolve_config(args)
     _warn_about_sampling(config)
-    result = simulate(config, progress=not args.quiet)
-    stem = f"{config.scenario.trajectory}_{config.scenario.controller}"
-    csv_path = args.out / f"{stem}.csv"
-    output.write_csv(csv_path, names.CSV_COLUMNS, result.data)
-    values = metrics.tracking_metrics(result.table)
-    output.write_json(args.out / f"{stem}_metrics.json",
-                      {"scenario": stem, "preset": config.preset, "metrics": values})
-    written = [csv_path, args.out / f"{stem}_metrics.json"]
-    if args.plot:
-        from . import figures
-        written += figures.write_figures({config.scenario.controller: result}, args.out, stem)
-    for path in written:
-        print(path)
+    stem = output_stem(args, config)
+    command = getattr(args, "command_line", ["wmr-asmc", "simulate"])
+    family = [f"{stem}.csv", f"{stem}_metrics.json", f"{stem}.png"]
+    with Destination(args.out, expected_bytes=expected_bytes(config, args.plot),
+                     command=command, family=family) as out:
+        result = _stream(config, out.path(f"{stem}.csv"), progress=not args.quiet)
+        document = {"scenario": stem, "preset": config.preset, "metrics": result["metrics"],
+                    "status": result["status"], "diverged_at": result["diverged_at"]}
+        if result["reason"]:
+            document["diverged_reason"] = result["reason"]
+        output.write_json(out.path(f"{stem}_metrics.json"), document)
+        if args.plot and result["figure"] is not None:
+            from . import figures
+            figures.write_figures({config.scenario.controller: result["figure"]}, args.out, stem)
+            out.path(f"{stem}.png")
+        out.finish(config=dataclasses.asdict(config), seed=None, status=result["status"],
+                   diverged_at=result["diverged_at"])
+    for name in out.written:
+        print(args.out / name)
+    if result["status"] == "diverged":
+        raise RunFailure(f"the run diverged at t = {result['diverged_at']:g} s "
+                         f"({result['reason']}); the rows before it are in "
+                         f"{args.out / (stem + '.csv')}")
     return 0
+
+
+def _stream(config: Config, csv_path: Path, progress: bool) -> dict:
+    """Simulate ``config`` into ``csv_path`` chunk by chunk; metrics, status, figure data."""
+    stride = max(1, math.ceil(_samples(config) / FIGURE_POINTS))
+    accumulator = metrics.TrackingAccumulator()
+    kept, seen, last = [], 0, None
+    status, diverged_at, reason = "ok", None, None
+    with np.errstate(all="ignore"), output.CsvStream(csv_path, names.CSV_COLUMNS) as csv:
+        for rows, _ in chunks(config, progress):
+            where = first_divergence(rows)
+            if where is not None:
+                index, reason = where
+                status, diverged_at = "diverged", float(rows[index, 0])
+                rows = rows[:index]
+            csv.write(rows)
+            accumulator.add(rows)
+            if rows.shape[0]:
+                positions = np.arange(seen, seen + rows.shape[0])
+                kept.append(rows[positions % stride == 0])
+                last = rows[-1:]
+                seen += rows.shape[0]
+            if status == "diverged":
+                if progress:
+                    print(file=sys.stderr)
+                break
+        csv.commit()
+    figure = None
+    if seen:
+        data = np.vstack(kept + ([last] if (seen - 1) % stride else []))
+        figure = Run(config=config, data=data, final_plant_state=data[-1, 1:6],
+                     final_controller_state=np.zeros(4))
+    return {"metrics": accumulator.result(), "status": status, "diverged_at": diverged_at,
+            "reason": reason, "figure": figure}
 
 
 def _warn_about_sampling(config: Config) -> None:

@@ -32,7 +32,7 @@ from wmr_asmc.model.parameters import Config
 
 from . import compiled
 
-__all__ = ["Run", "simulate", "sample_step", "continuous_heading", "CHUNK"]
+__all__ = ["Run", "simulate", "chunks", "sample_step", "continuous_heading", "CHUNK"]
 
 #: Samples per CasADi evaluation; progress is reported between chunks.
 CHUNK = 10000
@@ -146,6 +146,21 @@ def _compiled(advance: ca.Function):
 
 def simulate(config: Config, progress: bool = False) -> Run:
     """Simulate ``config``; rows at every sample t_k, k = 0 .. N, N = duration / period."""
+    rows, final = [], None
+    for chunk_rows, final in chunks(config, progress):
+        rows.append(chunk_rows)
+    data = np.vstack(rows)
+    return Run(config=config, data=data, final_plant_state=final[:5],
+               final_controller_state=final[5:])
+
+
+def chunks(config: Config, progress: bool = False):
+    """The rows of :func:`simulate` in chunks of at most :data:`CHUNK` samples.
+
+    Yields ``(rows, final_joint_state)``; the rows are exactly those
+    :func:`simulate` returns (theta_r already continuous across chunks), so a
+    caller can write them as they come and stop early.
+    """
     period = config.sample_period
     samples = int(round(config.scenario.duration / period)) + 1
     step_dt = config.sim.dt
@@ -156,15 +171,15 @@ def simulate(config: Config, progress: bool = False) -> Run:
     world = np.asarray(config.plant_vector(), dtype=float)
     joint = np.concatenate([np.asarray(config.scenario.q0, float), [0.0, 0.0],
                             config.initial_controller_state()])
-    rows = []
     rollouts: dict[int, ca.Function] = {}
+    heading = names.CSV_COLUMNS.index("theta_r")
+    unwrap = _Unwrap()
     done = 0
     while done < samples:
         count = min(CHUNK, samples - done)
         times = np.arange(done, done + count, dtype=float) * (per_sample * step_dt)
         if runner is not None:
             chunk_rows, final, joint = runner.run(joint, times, step_dt, gains, world)
-            rows.append(chunk_rows)
         else:
             if count not in rollouts:
                 rollouts[count] = advance.mapaccum(count)
@@ -175,13 +190,29 @@ def simulate(config: Config, progress: bool = False) -> Run:
             # run's final state is the one before the last advance.
             final = states[:, -2] if count > 1 else joint
             joint = states[:, -1]
-            rows.append(np.asarray(chunk_rows).T)
+            chunk_rows = np.asarray(chunk_rows).T
+        chunk_rows = np.array(chunk_rows, dtype=float)
+        chunk_rows[:, heading] = unwrap(chunk_rows[:, heading])
         done += count
         if progress:
             print(f"\r  simulated {done * period:8.2f} / {config.scenario.duration:g} s",
                   end="" if done < samples else "\n", file=sys.stderr, flush=True)
-    data = np.vstack(rows)
-    heading = names.CSV_COLUMNS.index("theta_r")
-    data[:, heading] = continuous_heading(data[:, heading])
-    return Run(config=config, data=data, final_plant_state=final[:5],
-               final_controller_state=final[5:])
+        yield chunk_rows, final
+
+
+class _Unwrap:
+    """:func:`continuous_heading` over consecutive chunks, the same bits as on the whole."""
+
+    def __init__(self):
+        self.last, self.turns = None, 0.0
+
+    def __call__(self, raw: np.ndarray) -> np.ndarray:
+        joined = raw if self.last is None else np.concatenate([[self.last], raw])
+        steps = np.diff(joined)
+        jumps = np.where(steps > np.pi, -2 * np.pi, np.where(steps < -np.pi, 2 * np.pi, 0.0))
+        if self.last is None:
+            jumps = np.concatenate([[0.0], jumps])
+        # Sequential sums continued from the previous chunk (cumsum adds in order).
+        totals = np.cumsum(np.concatenate([[self.turns], jumps]))[1:]
+        self.last, self.turns = float(raw[-1]), float(totals[-1])
+        return raw + totals

@@ -14,6 +14,7 @@ from pathlib import Path
 from wmr_asmc.model import config as configuration
 
 from wmr_asmc.util import files as output
+from wmr_asmc.util.destination import Destination
 
 from . import metrics
 from .simulate import simulate
@@ -69,26 +70,42 @@ def format_table(measured: dict) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.out is None:
+        _table(args)
+        return 0
+    from wmr_asmc.model import names
+
+    from . import figures
+    stems = [f"{t}_{c}" for t in ("line", "eight") for c in ("smc", "asmc")]
+    family = ["table1.json"] + [f"{stem}.csv" for stem in stems] + [
+        "fig_line.png", "fig_eight.png", "fig_payload.png"]
+    command = getattr(args, "command_line", ["wmr-asmc", "table1"])
+    with Destination(args.out, expected_bytes=60_000_000, command=command,
+                     family=family) as out:
+        runs, measured = _table(args)
+        output.write_json(out.path("table1.json"), [
+            {"trajectory": t, "controller": c, "metrics": m,
+             "paper": PAPER_TABLE1[t, c]} for (t, c), m in measured.items()])
+        for (trajectory, controller), result in runs.items():
+            output.write_csv(out.path(f"{trajectory}_{controller}.csv"), names.CSV_COLUMNS,
+                             result.data)
+        for trajectory in ("line", "eight"):
+            pair = {c: runs[trajectory, c] for c in ("smc", "asmc")}
+            figures.write_figures(pair, args.out, f"fig_{trajectory}")
+            out.path(f"fig_{trajectory}.png")
+        payload = {c: simulate(configuration.scenario("payload", c, preset=args.preset))
+                   for c in ("smc", "asmc")}
+        figures.write_figures(payload, args.out, "fig_payload")
+        out.path("fig_payload.png")
+        out.finish(config={"preset": args.preset}, seed=None)
+    print(f"figures and data written to {args.out}")
+    return 0
+
+
+def _table(args: argparse.Namespace):
     runs = reproduce(args.preset, progress=not args.quiet)
     measured = {case: metrics.tracking_metrics(result.table) for case, result in runs.items()}
     print(f"Table 1 (preset {args.preset}; theta_e wrapped; chatter = mean |v_r - v| "
           "as the paper defines it; torque TV = real chattering)")
     print(format_table(measured))
-    if args.out is not None:
-        from wmr_asmc.model import names
-
-        from . import figures
-        output.write_json(args.out / "table1.json", [
-            {"trajectory": t, "controller": c, "metrics": m,
-             "paper": PAPER_TABLE1[t, c]} for (t, c), m in measured.items()])
-        for (trajectory, controller), result in runs.items():
-            output.write_csv(args.out / f"{trajectory}_{controller}.csv", names.CSV_COLUMNS,
-                             result.data)
-        for trajectory in ("line", "eight"):
-            pair = {c: runs[trajectory, c] for c in ("smc", "asmc")}
-            figures.write_figures(pair, args.out, f"fig_{trajectory}")
-        payload = {c: simulate(configuration.scenario("payload", c, preset=args.preset))
-                   for c in ("smc", "asmc")}
-        figures.write_figures(payload, args.out, "fig_payload")
-        print(f"figures and data written to {args.out}")
-    return 0
+    return runs, measured

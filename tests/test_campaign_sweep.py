@@ -109,13 +109,15 @@ def test_campaign_sweep_replays_one_run_by_its_seed(short_config, local_sweep, t
     chosen = rows[2 * 5:2 * 5 + 2]                        # run 5, both controllers
     assert main(["sweep", "--config", str(short_config), "--replay", str(chosen[0]["seed"]),
                  "--out", str(tmp_path)]) == 0
-    replayed = read_runs(tmp_path / "runs.csv")
+    folder = tmp_path / "replay" / str(chosen[0]["seed"])
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["replay"]
+    replayed = read_runs(folder / "runs.csv")
     assert len(replayed) == 2
     for original, again in zip(chosen, replayed):
         for column, value in original.items():
             if column != "run":
                 assert again[column] == value or (math.isnan(value) and math.isnan(again[column])), column
-    series = (tmp_path / "replay_asmc.csv").read_text().splitlines()
+    series = (folder / "replay_asmc.csv").read_text().splitlines()
     assert series[0].split(",") == backend.SERIES_COLUMNS
     assert len(series) > 2
 

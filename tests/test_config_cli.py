@@ -93,7 +93,7 @@ def test_config_cli_good_config_writes_csv_and_metrics(tmp_path):
     status = cli.main(["simulate", "--config", str(path), "--out", str(out), "--quiet"])
     assert status == 0
     written = sorted(p.name for p in out.iterdir())
-    assert written == ["line_asmc.csv", "line_asmc_metrics.json"]
+    assert written == ["line_asmc.csv", "line_asmc_metrics.json", "manifest.json"]
     header = (out / "line_asmc.csv").read_text().splitlines()[0]
     # spec section 8 columns, typed from the spec
     assert header == ("t,x,y,theta,v,w,x_r,y_r,theta_r,v_r,w_r,x_e,y_e,theta_e,e_v,e_w,"

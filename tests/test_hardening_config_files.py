@@ -97,8 +97,9 @@ def test_hardening_config_files_corruption_rejected_outputs_untouched(earlier, v
     assert not [p for p in out.iterdir() if p.name.endswith(".tmp")]
 
 
-def test_hardening_config_files_failed_campaign_leaves_outputs(earlier, monkeypatch):
-    """A campaign that fails half-way (here: its simulator) writes nothing."""
+def test_hardening_config_files_failed_campaign_leaves_outputs(earlier, monkeypatch, capsys):
+    """A campaign that fails half-way (here: its simulator) writes nothing and
+    reports the failure in one line (an internal error: exit 1)."""
     from wmr_asmc.campaign import backend
 
     out = earlier / "sweep"
@@ -113,9 +114,9 @@ def test_hardening_config_files_failed_campaign_leaves_outputs(earlier, monkeypa
 
     original = backend.run_many
     monkeypatch.setattr(backend, "run_many", failing)
-    with pytest.raises(RuntimeError, match="simulator died"):
-        main(["sweep", "--config", str(earlier / "good.toml"), "--runs", "3", "--seed", "2",
-              "--out", str(out), "--workers", "1", "--quiet"])
+    assert main(["sweep", "--config", str(earlier / "good.toml"), "--runs", "3", "--seed", "2",
+                 "--out", str(out), "--workers", "1", "--quiet"]) == 1
+    assert "simulator died" in capsys.readouterr().err
     assert len(calls) == 2
     assert snapshot(out) == before
 

@@ -4,13 +4,15 @@ from __future__ import annotations
 
 import io
 import json
+import math
 import os
 import tempfile
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["atomic_write_text", "atomic_write_bytes", "write_csv", "write_json"]
+__all__ = ["atomic_write_text", "atomic_write_bytes", "write_csv", "write_json", "json_text",
+           "strict", "CsvStream"]
 
 
 def atomic_write_text(path: str | Path, text: str) -> None:
@@ -50,5 +52,73 @@ def write_csv(path: str | Path, columns: list[str], data: np.ndarray) -> None:
     atomic_write_text(path, buffer.getvalue())
 
 
+def strict(value):
+    """``value`` with every non-finite float (NaN, +-Inf) replaced by None.
+
+    JSON has no NaN or Infinity; Python's json module writes them as bare
+    tokens a strict parser rejects, so a value that is not a number is null.
+    """
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, np.floating):
+        return float(value) if np.isfinite(value) else None
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, dict):
+        return {key: strict(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [strict(item) for item in value]
+    if isinstance(value, np.ndarray):
+        return strict(value.tolist())
+    return value
+
+
+def json_text(value) -> str:
+    """Strict JSON text of ``value`` (non-finite numbers as null), sorted keys."""
+    return json.dumps(strict(value), indent=2, sort_keys=True, allow_nan=False) + "\n"
+
+
+class CsvStream:
+    """A CSV written chunk by chunk, atomically: the same bytes as :func:`write_csv`.
+
+    Rows go to a temporary file beside ``path``; :meth:`commit` renames it
+    over ``path``.  Leaving the ``with`` block without :meth:`commit` (an
+    error, Ctrl-C) removes the temporary file, so ``path`` keeps its old content.
+    """
+
+    def __init__(self, path: str | Path, columns: list[str]):
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        handle, self._temporary = tempfile.mkstemp(dir=self.path.parent,
+                                                   prefix=f".{self.path.name}.", suffix=".tmp")
+        os.fchmod(handle, 0o666 & ~_umask())
+        self.stream = os.fdopen(handle, "w", encoding="utf-8", newline="")
+        self.stream.write(",".join(columns) + "\n")
+        self.rows = 0
+
+    def write(self, data: np.ndarray) -> None:
+        """Append rows (one per sample, one column per name)."""
+        data = np.asarray(data, dtype=float)
+        if data.size:
+            np.savetxt(self.stream, data, fmt="%.17g", delimiter=",")
+            self.rows += data.shape[0]
+
+    def commit(self) -> None:
+        self.stream.flush()
+        os.fsync(self.stream.fileno())
+        self.stream.close()
+        os.replace(self._temporary, self.path)
+        self._temporary = None
+
+    def __enter__(self) -> "CsvStream":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self._temporary is not None:
+            self.stream.close()
+            Path(self._temporary).unlink(missing_ok=True)
+
+
 def write_json(path: str | Path, value) -> None:
-    atomic_write_text(path, json.dumps(value, indent=2, sort_keys=True) + "\n")
+    """Strict JSON (:func:`json_text`), written atomically."""
+    atomic_write_text(path, json_text(value))

@@ -1,16 +1,25 @@
 """``wmr-asmc`` verbs.  Each verb lives in the package that owns its work and
 exposes ``add_arguments(parser)`` and ``run(args) -> int``; this module only
-dispatches, so the import cost of one verb is not paid by another."""
+dispatches, so the import cost of one verb is not paid by another.
+
+It is also the one place where failures become exit statuses
+(:mod:`wmr_asmc.util.errors`): verbs raise, this module prints one line
+``wmr-asmc VERB: error: ...`` and returns the status; a traceback only with
+``--debug``.
+"""
 
 from __future__ import annotations
 
 import argparse
+import errno
 import importlib
 import sys
+import traceback
+import warnings
 
-from wmr_asmc.model.parameters import ConfigError
+from wmr_asmc.util import errors
 
-__all__ = ["main", "VERBS"]
+__all__ = ["main", "VERBS", "EXIT_STATUS_HELP"]
 
 #: verb -> (module, one-line help).  Public contract: verbs are never renamed.
 VERBS = {
@@ -20,28 +29,100 @@ VERBS = {
     "sweep": ("wmr_asmc.campaign.command", "Monte Carlo campaign over parameter uncertainty"),
 }
 
+#: The exit statuses, as --help prints them (README, "Exit status").
+EXIT_STATUS_HELP = """exit status:
+  0    done
+  1    internal error (a bug: please report it with the --debug output)
+  2    bad input: the message names the field, the value and the allowed range
+  3    run-time failure: the simulation diverged (outputs up to the divergence are written)
+  4    environment: unusable --out (a file, read-only, full, locked by another run)
+       or Dask scheduler (unreachable, not a scheduler, no workers)
+  130  interrupted (Ctrl-C); earlier outputs are left as they were"""
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(
+_NO_ROOM = (errno.ENOSPC, errno.EDQUOT)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (exit 2) and the exit statuses in --help."""
+
+    def error(self, message: str):
+        self.exit(errors.EXIT_INPUT, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def _parser() -> _Parser:
+    parser = _Parser(
         prog="wmr-asmc",
         description="Adaptive PI sliding-mode control of a wheeled mobile robot: "
-                    "simulate, reproduce Table 1, check stability, run campaigns.")
-    verbs = parser.add_subparsers(dest="verb", required=True, metavar="VERB")
+                    "simulate, reproduce Table 1, check stability, run campaigns.",
+        epilog=EXIT_STATUS_HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--debug", action="store_true",
+                        help="show the Python traceback of a failure")
+    return parser
+
+
+def _message(error: BaseException) -> str:
+    if isinstance(error, OSError) and not isinstance(error, errors.EnvironmentFailure):
+        where = f"{error.filename}: " if getattr(error, "filename", None) else ""
+        return f"{where}{error.strerror or error}"
+    return str(error).splitlines()[0] if str(error) else type(error).__name__
+
+
+def _status(error: BaseException) -> int:
+    code = errors.exit_code(error)
+    if code is not None:
+        return code
+    # Outside our own classes, the machine's own failures are still the environment's.
+    if isinstance(error, (OSError, MemoryError)):
+        return errors.EXIT_ENVIRONMENT
+    return 1
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = _parser()
+    verbs = parser.add_subparsers(dest="verb", required=True, metavar="VERB",
+                                  parser_class=_Parser)
     modules = {}
-    chosen = (argv if argv is not None else sys.argv[1:])[:1]
+    chosen = [word for word in argv if not word.startswith("-")][:1]
     for verb, (module_name, help_text) in VERBS.items():
-        sub = verbs.add_parser(verb, help=help_text, description=help_text)
+        sub = verbs.add_parser(verb, help=help_text, description=help_text,
+                               epilog=EXIT_STATUS_HELP,
+                               formatter_class=argparse.RawDescriptionHelpFormatter)
+        sub.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                         help="show the Python traceback of a failure")
         # Only the chosen verb's module is imported (and --help lists them all).
         if chosen and chosen[0] == verb:
             try:
                 modules[verb] = importlib.import_module(module_name)
             except ModuleNotFoundError as error:
                 print(f"wmr-asmc {verb}: not available: {error}", file=sys.stderr)
-                return 2
+                return errors.EXIT_ENVIRONMENT
             modules[verb].add_arguments(sub)
-    args = parser.parse_args(argv)
     try:
-        return int(modules[args.verb].run(args) or 0)
-    except ConfigError as error:
-        print(f"wmr-asmc {args.verb}: error: {error}", file=sys.stderr)
-        return 2
+        args = parser.parse_args(argv)
+    except KeyboardInterrupt:
+        print("wmr-asmc: interrupted", file=sys.stderr)
+        return errors.EXIT_INTERRUPTED
+    args.command_line = ["wmr-asmc", *argv]
+    try:
+        with warnings.catch_warnings():
+            if not args.debug:
+                # Numerical warnings of a diverging run are reported as a result.
+                warnings.simplefilter("ignore", RuntimeWarning)
+            return int(modules[args.verb].run(args) or 0)
+    except KeyboardInterrupt:
+        print(f"wmr-asmc {args.verb}: interrupted; earlier outputs are unchanged",
+              file=sys.stderr)
+        return errors.EXIT_INTERRUPTED
+    except BaseException as error:  # the one place every failure is mapped
+        if isinstance(error, SystemExit):
+            raise
+        status = _status(error)
+        if args.debug:
+            traceback.print_exc()
+        label = "error" if status != 1 else "internal error"
+        hint = "" if args.debug or status != 1 else " (run with --debug for the traceback)"
+        if isinstance(error, OSError) and error.errno in _NO_ROOM:
+            hint = " (no space left on the device; earlier outputs are unchanged)"
+        print(f"wmr-asmc {args.verb}: {label}: {_message(error)}{hint}", file=sys.stderr)
+        return status
