@@ -43,15 +43,42 @@ def _failure(directory: Path, reason: str) -> EnvironmentFailure:
     return EnvironmentFailure(f"--out {directory}: {reason}")
 
 
-def _create(directory: Path) -> None:
+def _check_path(directory: Path) -> None:
     for parent in [directory, *directory.parents]:
         if parent.exists() and not parent.is_dir():
             what = "is a file" if parent == directory else f"lies under {parent}, which is a file"
             raise _failure(directory, f"{what}, not a directory")
+
+
+def _create(directory: Path) -> list[Path]:
+    """Create ``directory`` and its missing parents; the ones created, deepest last."""
+    missing = [path for path in [directory, *directory.parents] if not path.exists()]
     try:
         directory.mkdir(parents=True, exist_ok=True)
     except OSError as error:
+        _remove(missing)
         raise _failure(directory, f"cannot create: {error.strerror or error}") from None
+    return list(reversed(missing))
+
+
+def _remove(created: list[Path]) -> None:
+    """Undo :func:`_create` for directories still empty (a refused run leaves nothing)."""
+    for path in sorted(created, key=lambda p: len(p.parts), reverse=True):
+        try:
+            path.rmdir()
+        except OSError:
+            pass
+
+
+def _existing(directory: Path) -> Path:
+    return next(path for path in [directory, *directory.parents] if path.exists())
+
+
+def _size(count: float) -> str:
+    for unit, scale in (("TB", 1e12), ("GB", 1e9), ("MB", 1e6)):
+        if count >= scale:
+            return f"{count / scale:.1f} {unit}"
+    return f"{count / 1e3:.1f} kB"
 
 
 def _probe(directory: Path) -> None:
@@ -66,10 +93,10 @@ def _probe(directory: Path) -> None:
 def check_room(directory: Path, expected_bytes: int) -> None:
     """EnvironmentFailure unless the file system of ``directory`` has room."""
     needed = max(_MINIMUM_ROOM, int(MARGIN * expected_bytes))
-    free = shutil.disk_usage(directory).free
+    free = shutil.disk_usage(_existing(Path(directory))).free
     if free < needed:
-        raise _failure(directory, f"needs about {needed / 1e6:.1f} MB for this run, "
-                                  f"{free / 1e6:.1f} MB free")
+        raise _failure(Path(directory), f"needs about {_size(needed)} for this run, only "
+                                        f"{_size(free)} free")
 
 
 class Destination:
@@ -94,10 +121,15 @@ class Destination:
         self._lock = None
 
     def __enter__(self) -> "Destination":
-        _create(self.directory)
-        _probe(self.directory)
+        _check_path(self.directory)
         check_room(self.directory, self.expected_bytes)
-        self._acquire()
+        created = _create(self.directory)
+        try:
+            _probe(self.directory)
+            self._acquire()
+        except BaseException:
+            _remove(created)
+            raise
         return self
 
     def __exit__(self, *exc) -> None:

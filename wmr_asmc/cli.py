@@ -100,6 +100,8 @@ def main(argv: list[str] | None = None) -> int:
             modules[verb].add_arguments(sub)
     try:
         args = parser.parse_args(argv)
+    except SystemExit as done:           # --help, or a one-line argument error
+        return done.code if isinstance(done.code, int) else errors.EXIT_INPUT
     except KeyboardInterrupt:
         print("wmr-asmc: interrupted", file=sys.stderr)
         return errors.EXIT_INTERRUPTED

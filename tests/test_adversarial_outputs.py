@@ -1,0 +1,110 @@
+"""Outputs a user can trust: strict JSON everywhere, manifests that tell the
+truth, no files of another run left looking current, streamed campaigns that
+equal the runs computed one by one."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+
+import numpy as np
+import pytest
+
+from wmr_asmc.campaign import runner, sampling, summary
+from wmr_asmc.cli import main
+from wmr_asmc.model import config as configuration
+
+
+def strict_load(path):
+    """json.loads that refuses NaN, Infinity and -Infinity."""
+    def refuse(token):
+        raise AssertionError(f"{path}: non-standard JSON token {token}")
+    return json.loads(path.read_text(encoding="utf-8"), parse_constant=refuse)
+
+
+DIVERGING_SWEEP = """[scenario]
+trajectory = "line"
+duration = 0.5
+[robot]
+inertia = 1e-300
+"""
+
+
+def test_adversarial_outputs_every_json_is_strict(tmp_path, capsys):
+    diverging = tmp_path / "diverging.toml"
+    diverging.write_text(DIVERGING_SWEEP)
+    assert main(["sweep", "--config", str(diverging), "--runs", "3", "--out",
+                 str(tmp_path / "sweep"), "--quiet", "--workers", "1"]) == 0
+    assert main(["simulate", "--config", str(diverging), "--out", str(tmp_path / "sim"),
+                 "--quiet"]) == 3
+    assert main(["check", "--json", "--claim", "eq36", "--samples", "200"]) == 0
+    printed = capsys.readouterr().out
+    json.loads(printed[printed.index("["):], parse_constant=pytest.fail)
+    documents = sorted(tmp_path.rglob("*.json"))
+    assert {path.name for path in documents} >= {"summary.json", "manifest.json",
+                                                 "line_asmc_metrics.json"}
+    for path in documents:
+        strict_load(path)
+    content = strict_load(tmp_path / "sweep" / "summary.json")
+    for kind in ("smc", "asmc"):
+        entry = content["controllers"][kind]
+        assert entry["finite"] == 0 and entry["converged"] == 0 and entry["runs"] == 3
+        assert entry["percentiles"]["mse"]["p50"] is None
+    metrics = strict_load(tmp_path / "sim" / "line_asmc_metrics.json")
+    assert metrics["status"] == "diverged" and metrics["diverged_at"] >= 0
+
+
+def test_adversarial_outputs_manifest_lists_files_and_removes_own_stale(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine\n")
+    assert main(["simulate", "--scenario", "line", "--out", str(out), "--quiet",
+                 "--plot"]) == 0
+    assert (out / "line_asmc.png").exists()
+    assert main(["simulate", "--scenario", "line", "--out", str(out), "--quiet"]) == 0
+    assert not (out / "line_asmc.png").exists()      # the old figure would mislead
+    manifest = strict_load(out / "manifest.json")
+    assert sorted(manifest["files"]) == ["line_asmc.csv", "line_asmc_metrics.json"]
+    for name, entry in manifest["files"].items():
+        content = (out / name).read_bytes()
+        assert entry["sha256"] == hashlib.sha256(content).hexdigest()
+        assert entry["bytes"] == len(content)
+    assert manifest["stale"] == ["notes.txt"]
+    assert (out / "notes.txt").read_text() == "mine\n"
+    assert manifest["command"][:3] == ["wmr-asmc", "simulate", "--scenario"]
+    assert manifest["config"]["scenario"]["trajectory"] == "line"
+    assert manifest["status"] == "ok" and manifest["version"]
+
+
+def test_adversarial_outputs_scenarios_write_their_own_names(tmp_path):
+    out = tmp_path / "out"
+    assert main(["simulate", "--scenario", "line", "--out", str(out), "--quiet"]) == 0
+    first = (out / "line_asmc.csv").read_bytes()
+    assert main(["simulate", "--scenario", "line-undisturbed", "--out", str(out),
+                 "--quiet"]) == 0
+    assert (out / "line_asmc.csv").read_bytes() == first
+    assert (out / "line-undisturbed_asmc.csv").read_bytes() != first
+
+
+def test_adversarial_outputs_run_seed_is_the_spawned_child():
+    children = np.random.SeedSequence(2024).spawn(40)
+    spawned = [int(child.generate_state(1, np.uint64)[0]) for child in children]
+    assert [sampling.run_seed(2024, i) for i in range(40)] == spawned
+
+
+def test_adversarial_outputs_streamed_campaign_equals_runs_one_by_one(tmp_path):
+    """Window, batches and order do not change a row (computed alone, in order)."""
+    config = configuration.from_mapping({"preset": "realistic", "scenario": {
+        "trajectory": "line", "duration": 0.5}})
+    streamed = list(runner.iterate_campaign(config, 9, 3, workers=2, progress=False))
+    alone = [row for index in range(9) for row in runner.run_batch(
+        config, [sampling.draw(config, index, sampling.run_seed(3, index))])]
+    assert len(streamed) == 18
+    for got, expected in zip(streamed, alone):
+        for name, value in expected.items():
+            assert got[name] == value or (isinstance(value, float) and math.isnan(value)
+                                          and math.isnan(got[name])), name
+    path = tmp_path / "runs.csv"
+    summary.write_runs(path, streamed)
+    assert [row["run"] for row in summary.read_runs(path)] == [i // 2 for i in range(18)]
