@@ -22,6 +22,7 @@ import numpy as np
 
 from wmr_asmc.model import config as configuration
 from wmr_asmc.model.parameters import CONTROLLERS, ConfigError
+from wmr_asmc.sim.divergence import first_divergence
 from wmr_asmc.util import files as output
 from wmr_asmc.util.arguments import positive_int
 from wmr_asmc.util.destination import Destination
@@ -97,10 +98,14 @@ _PLOT_BYTES = 3_000_000
 
 
 def _series_tables(config, seed: int, simulator: str) -> dict[str, dict[str, np.ndarray]]:
+    """Per-sample series of one run, both controllers, each up to its divergence."""
     sample = draw(config, 0, seed)
     tables = {}
     for kind in CONTROLLERS:
         data = backend.series(config, sample, kind, simulator)
+        where = first_divergence(data, backend.SERIES_COLUMNS)
+        if where is not None:
+            data = data[:max(1, where[0])]
         tables[kind] = {name: data[:, i] for i, name in enumerate(backend.SERIES_COLUMNS)}
     return tables
 
