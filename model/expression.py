@@ -40,9 +40,9 @@ MAX_DEPTH = 40
 #: Largest accepted |p| in ``a ** p``.
 MAX_EXPONENT = 64.0
 
-#: name -> (CasADi builder, number of arguments).  The documented set plus the
-#: names earlier versions accepted (asin ... fmax, power), kept so that no
-#: config that worked stops working.
+#: name -> (CasADi builder, number of arguments): the documented set, plus
+#: asin, acos, atan, sinh, cosh and CasADi's own spellings fabs, fmin, fmax
+#: (and ``power``, handled with ``**``).
 FUNCTIONS: dict[str, tuple[Callable, int]] = {
     "sin": (ca.sin, 1), "cos": (ca.cos, 1), "tan": (ca.tan, 1),
     "exp": (ca.exp, 1), "log": (ca.log, 1), "sqrt": (ca.sqrt, 1),
@@ -59,8 +59,9 @@ ALLOWED = ("numbers, t, pi, e, + - * / ** (number exponent), parentheses, "
 CONSTANTS = {"pi": math.pi, "e": math.e}
 
 #: Characters an expression may contain at all (ASCII letters, digits, the
-#: operators, parentheses, comma, point, space); quotes, brackets, ``:``, ``=``
-#: and the rest are refused before parsing.
+#: operators, parentheses, comma, point, space).  A text the grammar accepts
+#: is checked against them too: Python folds look-alike letters (``ｔ``) into
+#: ASCII names.
 _CHARACTERS = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"
                         "_+-*/()., ")
 
@@ -194,6 +195,8 @@ def parse(text: str, key: str, t: ca.SX) -> ca.SX:
     body = text.lstrip(" ")
     if not body.strip():
         raise ExpressionError(f"{key} = {text!r}: empty; must be an expression in t")
+    if not text.isascii():
+        _check_characters(text, key)    # columns below count ASCII characters
     builder = _Builder(key, body, t, len(text) - len(body))
     try:
         with warnings.catch_warnings():
@@ -212,7 +215,6 @@ def parse(text: str, key: str, t: ca.SX) -> ca.SX:
         value = builder.build(tree.body)
     except RecursionError:
         raise ExpressionError(f"{key} = {_shown(text)}: nested too deeply") from None
-    # Python folds look-alike letters into names (NFKC); the text itself stays ASCII.
     _check_characters(text, key)
     return ca.SX(value) + 0 * t
 
