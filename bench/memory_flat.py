@@ -1,6 +1,6 @@
 """Peak memory does not grow with the work: simulate and sweep, short vs long.
 
-Target: the peak resident memory of a 1 h ``simulate`` is within 1.5x of a
+Target: the peak memory of a 1 h ``simulate`` is within 1.5x of a
 60 s one, and of a 100,000-run ``sweep`` within 1.5x of a 1,000-run one
 (``--runs`` with a quick scenario: the 0.1 s line of the realistic preset).
 
@@ -10,7 +10,7 @@ that process and all its descendants (the sweep's pool workers and C
 simulators), and the kernel's own per-process peak (``ru_maxrss`` of the
 largest process) is printed beside it.
 
-    .venv/bin/python bench/memory_flat.py [--quick] [--out DIR]
+    .venv/bin/python bench/memory_flat.py [--quick] [--part simulate|sweep] [--out DIR]
 
 ``--quick`` measures 600 s against 60 s and 10,000 against 1,000 runs.
 """
@@ -56,22 +56,30 @@ def _descendants(root: int) -> list[int]:
     return found
 
 
-def _resident(pid: int) -> int:
+def _resident(pid: int) -> tuple[int, int]:
+    """(RSS, PSS) of ``pid`` [bytes]; PSS splits shared pages among their sharers,
+    so a just-forked child (all pages shared with its parent) does not count twice."""
+    sizes = {}
     try:
-        with open(f"/proc/{pid}/statm", encoding="utf-8") as stream:
-            return int(stream.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+        with open(f"/proc/{pid}/smaps_rollup", encoding="utf-8") as stream:
+            for line in stream:
+                parts = line.split()
+                if parts and parts[0] in ("Rss:", "Pss:"):
+                    sizes[parts[0]] = int(parts[1]) * 1024
     except (OSError, IndexError, ValueError):
-        return 0
+        return 0, 0
+    return sizes.get("Rss:", 0), sizes.get("Pss:", 0)
 
 
 def measure(command: list[str]) -> tuple[float, float, float]:
-    """(peak tree RSS [MB], peak of the largest single process [MB], wall time [s])."""
+    """(peak tree PSS [MB], peak RSS of the largest single process [MB], wall time [s])."""
     start = time.perf_counter()
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     peak = largest = 0
     while process.poll() is None:
         sizes = [_resident(pid) for pid in _descendants(process.pid)]
-        peak, largest = max(peak, sum(sizes)), max(largest, max(sizes, default=0))
+        peak = max(peak, sum(pss for _, pss in sizes))
+        largest = max(largest, max((rss for rss, _ in sizes), default=0))
         time.sleep(0.02)
     elapsed = time.perf_counter() - start
     error = process.stderr.read().decode()
@@ -85,6 +93,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--out", type=Path, default=None)
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--part", choices=("all", "simulate", "sweep"), default="all")
     args = parser.parse_args(argv)
     out = args.out or Path(tempfile.mkdtemp(prefix="wmr_memory_"))
     out.mkdir(parents=True, exist_ok=True)
@@ -103,18 +112,20 @@ def main(argv: list[str] | None = None) -> int:
         pairs.append((f"sweep {runs} runs", verb + [
             "sweep", "--config", str(sweep_config), "--runs", str(runs), "--out",
             str(out / f"sweep_{runs}"), "--workers", str(args.workers), "--quiet"]))
+    if args.part != "all":
+        pairs = pairs[:2] if args.part == "simulate" else pairs[2:]
     results = []
     for label, command in pairs:
         peak, largest, elapsed = measure(command)
         results.append((label, peak, largest, elapsed))
-        print(f"  {label:22s} peak tree RSS {peak:8.1f} MB  largest process "
+        print(f"  {label:22s} peak tree PSS {peak:8.1f} MB  largest process "
               f"{largest:8.1f} MB  {elapsed:7.1f} s", flush=True)
     verdict = 0
-    for (short, long) in ((results[0], results[1]), (results[2], results[3])):
+    for short, long in zip(results[0::2], results[1::2]):
         ratio = long[1] / short[1]
         met = ratio <= TARGET
         verdict |= not met
-        print(f"{long[0]} / {short[0]}: {ratio:.2f}x peak tree RSS (target <= {TARGET}x): "
+        print(f"{long[0]} / {short[0]}: {ratio:.2f}x peak tree PSS (target <= {TARGET}x): "
               f"{'met' if met else 'NOT met'}")
     print(f"outputs in {out}")
     return verdict

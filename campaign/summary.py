@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import math
 import shlex
+import tempfile
 from array import array
 
 import numpy as np
@@ -105,16 +106,39 @@ def _badness(row: dict) -> float:
     return math.inf if not row["finite"] or not math.isfinite(error) else error
 
 
+class _Column:
+    """float64 values appended to an unnamed temporary file (nothing on disk to clean)."""
+
+    def __init__(self):
+        self._file = tempfile.TemporaryFile(prefix="wmr-asmc-column-")
+        self._pending = array("d")
+
+    def append(self, value: float) -> None:
+        self._pending.append(value)
+        if len(self._pending) >= 4096:
+            self._flush()
+
+    def _flush(self) -> None:
+        self._pending.tofile(self._file)
+        self._pending = array("d")
+
+    def values(self) -> np.ndarray:
+        self._flush()
+        self._file.seek(0)
+        return np.fromfile(self._file, dtype=np.float64)
+
+
 class Accumulator:
     """summary.json from runs.csv rows seen one at a time, in run order.
 
-    Keeps per controller one float per run for each of :data:`SUMMARY_METRICS`
-    (the percentiles are exact), the counts, the worst row and the paired
-    comparisons; never the rows themselves.
+    Keeps the counts, the worst row and the paired comparisons; the values of
+    each of :data:`SUMMARY_METRICS` go to an anonymous temporary file per
+    controller and metric, read back one at a time for exact percentiles, so
+    memory holds one metric's column at the end, not the campaign.
     """
 
     def __init__(self):
-        self.values = {kind: {name: array("d") for name in SUMMARY_METRICS}
+        self.values = {kind: {name: _Column() for name in SUMMARY_METRICS}
                        for kind in CONTROLLERS}
         self.counts = {kind: {"runs": 0, "converged": 0, "finite": 0} for kind in CONTROLLERS}
         self.worst: dict[str, dict | None] = dict.fromkeys(CONTROLLERS)
@@ -153,7 +177,7 @@ class Accumulator:
                 "convergence_rate": (counts["converged"] / counts["runs"]
                                      if counts["runs"] else None),
                 "finite": counts["finite"],
-                "percentiles": {name: _percentiles(np.array(self.values[kind][name], dtype=float))
+                "percentiles": {name: _percentiles(self.values[kind][name].values())
                                 for name in SUMMARY_METRICS},
                 "worst": _describe_worst(self.worst[kind], config_path, out, backend_name),
             }
