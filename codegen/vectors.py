@@ -21,6 +21,8 @@ import numpy as np
 
 from wmr_asmc.model import config, controller, functions, names
 
+from .render import render
+
 __all__ = ["SEED", "RANDOM_ROWS", "FLOAT_TOLERANCE", "DOUBLE_TOLERANCE", "error_ratio",
            "golden_rows", "vectors_header"]
 
@@ -76,9 +78,11 @@ def _sample(name: str, size: int, rng, presets) -> np.ndarray:
         values[names.PLANT_PARAMETERS.index("payload_factor")] = rng.choice([0.0, 0.5])
         return values
     if name == "plant_state":
-        return np.concatenate([_sample("pose", 3, rng, presets), _sample("velocity", 2, rng, presets)])
+        return np.concatenate([_sample("pose", len(names.POSE), rng, presets),
+                               _sample("velocity", len(names.VELOCITY), rng, presets)])
     if name == "motor":
-        return _perturbed(plant_vector[4:8], names.MOTOR_PARAMETERS, rng)
+        motor = [plant_vector[names.PLANT_PARAMETERS.index(n)] for n in names.MOTOR_PARAMETERS]
+        return _perturbed(motor, names.MOTOR_PARAMETERS, rng)
     if name in ("torque",):
         return uniform(-5, 5, size)
     if name in ("voltage",):
@@ -154,9 +158,10 @@ def _controller_edges(function: ca.Function, kind: str) -> list[list[np.ndarray]
                     rows.append(row_for(pose, velocity, reference, state, gains, world))
         # At rest on a standing reference: every rate zero.
         rest_reference = np.array([0.5, 0.1, 0.6, 0.0, 0.0, 0.0, 0.0])
-        rows.append(row_for(np.array([0.5, 0.1, 0.6]), np.zeros(2), rest_reference,
+        at_rest = np.zeros(len(names.VELOCITY))
+        rows.append(row_for(np.array([0.5, 0.1, 0.6]), at_rest, rest_reference,
                             np.array([0.0, 0.0, 2.0, 2.0]), gains, world))
-        rows.append(row_for(pose, np.zeros(2), reference, base_state, gains, world))
+        rows.append(row_for(pose, at_rest, reference, base_state, gains, world))
     # Saturation: a large error demands far more than V_max, with and without anti-windup,
     # and with the integral and Gamma_hat at their bounds.
     for anti_windup in (0.0, 1.0):
@@ -199,39 +204,18 @@ def _number(value: float) -> str:
 
 
 def vectors_header(built: dict[str, ca.Function]) -> str:
-    """Text of wmr_test_vectors.h (without banner)."""
-    lines = ["#ifndef WMR_GENERATED_TEST_VECTORS_H", "#define WMR_GENERATED_TEST_VECTORS_H", "",
-             f"/* Seed {SEED}, {RANDOM_ROWS} random rows per Function (inputs rounded to",
-             " * float32 values), then edge-case rows for the controller Functions.",
-             " * Criterion: |c - g| <= tol * max(|g|, 1) per element,",
-             f" * tol = {DOUBLE_TOLERANCE:g} (double build), {FLOAT_TOLERANCE:g} (float build). */",
-             f"#define WMR_TV_DOUBLE_TOLERANCE {_number(DOUBLE_TOLERANCE)}",
-             f"#define WMR_TV_FLOAT_TOLERANCE {_number(FLOAT_TOLERANCE)}", "",
-             "/* X(name) for every Function with vectors. */",
-             "#define WMR_TV_FUNCTIONS(X) \\"]
-    lines += [f"    X({name}) \\" for name in built]
-    lines += ["", ""]
+    """Text of wmr_test_vectors.h (without banner), from ``templates/test_vectors.h.j2``."""
+    tables = []
     for name, function in built.items():
         rows = golden_rows(function)
-        sizes_in = [function.numel_in(i) for i in range(function.n_in())]
-        sizes_out = [function.numel_out(i) for i in range(function.n_out())]
-        lines.append(f"/* {name}: {len(rows)} rows */")
-        lines.append(f"#define WMR_TV_{name}_ROWS {len(rows)}")
-        lines.append(f"#define WMR_TV_{name}_N_IN {len(sizes_in)}")
-        lines.append(f"#define WMR_TV_{name}_N_OUT {len(sizes_out)}")
-        lines.append(f"#define WMR_TV_{name}_WIDTH_IN {sum(sizes_in)}")
-        lines.append(f"#define WMR_TV_{name}_WIDTH_OUT {sum(sizes_out)}")
-        lines.append(f"static const int wmr_tv_{name}_sizes_in[{len(sizes_in)}] = "
-                     f"{{{', '.join(map(str, sizes_in))}}};")
-        lines.append(f"static const int wmr_tv_{name}_sizes_out[{len(sizes_out)}] = "
-                     f"{{{', '.join(map(str, sizes_out))}}};")
-        for label, index in (("in", 0), ("out", 1)):
-            width = sum(sizes_in) if label == "in" else sum(sizes_out)
-            lines.append(f"static const double wmr_tv_{name}_{label}[{len(rows)}][{width}] = {{")
-            for row in rows:
-                flat = np.concatenate(row[index])
-                lines.append("    {" + ", ".join(_number(v) for v in flat) + "},")
-            lines.append("};")
-        lines.append("")
-    lines += ["#endif /* WMR_GENERATED_TEST_VECTORS_H */", ""]
-    return "\n".join(lines)
+        tables.append({
+            "name": name,
+            "sizes_in": [function.numel_in(i) for i in range(function.n_in())],
+            "sizes_out": [function.numel_out(i) for i in range(function.n_out())],
+            "inputs": [", ".join(_number(v) for v in np.concatenate(row[0])) for row in rows],
+            "outputs": [", ".join(_number(v) for v in np.concatenate(row[1])) for row in rows]})
+    return render("test_vectors.h.j2", seed=SEED, random_rows=RANDOM_ROWS,
+                  double_tolerance_text=f"{DOUBLE_TOLERANCE:g}",
+                  float_tolerance_text=f"{FLOAT_TOLERANCE:g}",
+                  double_tolerance=_number(DOUBLE_TOLERANCE),
+                  float_tolerance=_number(FLOAT_TOLERANCE), functions=tables)

@@ -27,6 +27,7 @@ VERBS = {
     "table1": ("wmr_asmc.sim.table1", "reproduce the paper's Table 1 beside its numbers"),
     "check": ("wmr_asmc.stability.command", "check the paper's Lyapunov claims and the sampled-data limit"),
     "sweep": ("wmr_asmc.campaign.command", "Monte Carlo campaign over parameter uncertainty"),
+    "config": ("wmr_asmc.config_command", "print the effective configuration as TOML"),
 }
 
 #: The exit statuses, as --help prints them (README, "Exit status").
@@ -49,12 +50,27 @@ class _Parser(argparse.ArgumentParser):
         self.exit(errors.EXIT_INPUT, f"{self.prog}: error: {message} (see --help)\n")
 
 
+class _Version(argparse.Action):
+    """``--version``: computed only when asked (it hashes generated/)."""
+
+    def __init__(self, option_strings, dest, **kwargs):
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from .version import version_text
+
+        print(version_text())
+        parser.exit()
+
+
 def _parser() -> _Parser:
     parser = _Parser(
         prog="wmr-asmc",
         description="Adaptive PI sliding-mode control of a wheeled mobile robot: "
                     "simulate, reproduce Table 1, check stability, run campaigns.",
         epilog=EXIT_STATUS_HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action=_Version,
+                        help="print the package, CasADi and generated-code versions and exit")
     parser.add_argument("--debug", action="store_true",
                         help="show the Python traceback of a failure")
     return parser
