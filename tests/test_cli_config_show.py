@@ -66,9 +66,7 @@ def test_cli_config_show_bad_file_is_an_input_error(capsys, tmp_path):
 
 
 def test_cli_version_names_package_casadi_and_generated_hash(capsys):
-    with pytest.raises(SystemExit) as stopped:
-        cli.main(["--version"])
-    assert stopped.value.code == 0
+    assert cli.main(["--version"]) == 0      # main returns every status, never exits
     lines = capsys.readouterr().out.splitlines()
     assert lines[0] == f"wmr-asmc {metadata.version('wmr-asmc')}"
     assert lines[1] == f"CasADi {casadi.__version__}"
