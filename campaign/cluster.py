@@ -177,8 +177,13 @@ def _wait_for_workers(client, address: str, timeout: float, stream) -> int:
 
 
 def result(future):
-    """A finished future's value; a lost cluster is the environment's failure."""
+    """A finished future's value; a lost cluster or worker is the environment's failure."""
+    from distributed import KilledWorker
+
     try:
         return future.result()
+    except KilledWorker as error:
+        raise EnvironmentFailure(f"Dask: a batch's workers kept dying ({error}); check the "
+                                 "workers' memory and logs") from None
     except (OSError, TimeoutError) as error:
         raise EnvironmentFailure(f"Dask: lost the cluster: {error}") from None
