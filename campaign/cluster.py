@@ -147,6 +147,9 @@ def connect(scheduler: str | None = None, scheduler_file: str | Path | None = No
     except (OSError, TimeoutError) as error:
         raise EnvironmentFailure(f"--scheduler {address}: cannot connect within "
                                  f"{connect_timeout:g} s: {error}") from None
+    except Exception as error:  # a Dask server that is not a scheduler refuses its calls
+        raise EnvironmentFailure(f"--scheduler {address}: a Dask server, but not a "
+                                 f"scheduler (a worker's port?): {error}") from None
     try:
         workers = _wait_for_workers(client, address, worker_timeout, stream)
     except BaseException:

@@ -153,6 +153,19 @@ def test_campaign_dask_scheduler_without_workers_gives_up(tmp_path, started):
            "no worker joined within 2 s", 60)
 
 
+def test_campaign_dask_worker_port_is_not_a_scheduler(tmp_path, started):
+    port, worker_port = _free_port(), _free_port()
+    scheduler = started.start(dask_command("scheduler", "--host", "127.0.0.1", "--port",
+                                           str(port), "--no-dashboard"))
+    started.wait_for(scheduler, "Scheduler at:", 60)
+    worker = started.start(dask_command(
+        "worker", f"tcp://127.0.0.1:{port}", "--host", "127.0.0.1", "--worker-port",
+        str(worker_port), "--nworkers", "1", "--nthreads", "1", "--no-dashboard"))
+    started.wait_for(worker, "Registered to", 60)
+    _fails(tmp_path, ["--scheduler", f"tcp://127.0.0.1:{worker_port}", "--connect-timeout",
+                      "5"], 4, "not a scheduler", 60)
+
+
 def test_campaign_dask_missing_scheduler_file_gives_up(tmp_path):
     _fails(tmp_path, ["--scheduler-file", str(tmp_path / "none.json"), "--connect-timeout",
                       "1"], 4, "no such file after 1 s", 30)
