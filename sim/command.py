@@ -24,8 +24,8 @@ from wmr_asmc.util import files as output
 from wmr_asmc.util.destination import Destination
 from wmr_asmc.util.errors import RunFailure
 
-from . import metrics
 from .divergence import first_divergence
+from .running_metrics import TrackingAccumulator
 from .simulate import Run, chunks
 
 __all__ = ["add_arguments", "run", "resolve_config", "output_stem", "FIGURE_POINTS",
@@ -109,7 +109,7 @@ def run(args: argparse.Namespace) -> int:
 def _stream(config: Config, csv_path: Path, progress: bool) -> dict:
     """Simulate ``config`` into ``csv_path`` chunk by chunk; metrics, status, figure data."""
     stride = max(1, math.ceil(_samples(config) / FIGURE_POINTS))
-    accumulator = metrics.TrackingAccumulator()
+    accumulator = TrackingAccumulator()
     kept, seen, last = [], 0, None
     status, diverged_at, reason = "ok", None, None
     with np.errstate(all="ignore"), output.CsvStream(csv_path, names.CSV_COLUMNS) as csv:
