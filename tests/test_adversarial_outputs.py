@@ -108,3 +108,36 @@ def test_adversarial_outputs_streamed_campaign_equals_runs_one_by_one(tmp_path):
     path = tmp_path / "runs.csv"
     summary.write_runs(path, streamed)
     assert [row["run"] for row in summary.read_runs(path)] == [i // 2 for i in range(18)]
+
+
+def test_adversarial_outputs_second_writer_process_is_refused(tmp_path):
+    """Two real processes on one --out: the second is refused, the first completes."""
+    import subprocess
+    import sys
+    import time
+
+    config = tmp_path / "campaign.toml"
+    config.write_text('preset = "realistic"\n[scenario]\ntrajectory = "eight"\n'
+                      'duration = 10.0\n')
+    out = tmp_path / "out"
+    command = [sys.executable, "-m", "wmr_asmc", "sweep", "--config", str(config), "--out",
+               str(out), "--workers", "1"]
+    first = subprocess.Popen(command + ["--runs", "200"], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120
+        while not (out / "runs.csv").exists() and not list(out.glob(".runs.csv.*.tmp")):
+            assert first.poll() is None and time.monotonic() < deadline, first.stderr.read()
+            time.sleep(0.05)
+        second = subprocess.run(command + ["--runs", "2", "--quiet"], capture_output=True,
+                                text=True, timeout=120)
+        assert second.returncode == 4, second.stderr
+        assert "another wmr-asmc run is writing here" in second.stderr
+        assert first.wait(timeout=600) == 0, first.stderr.read()
+    finally:
+        if first.poll() is None:
+            first.kill()
+            first.wait()
+    rows = summary.read_runs(out / "runs.csv")
+    assert len(rows) == 400
+    assert strict_load(out / "manifest.json")["runs"] == 200
