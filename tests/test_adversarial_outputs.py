@@ -122,7 +122,7 @@ def test_adversarial_outputs_second_writer_process_is_refused(tmp_path):
     out = tmp_path / "out"
     command = [sys.executable, "-m", "wmr_asmc", "sweep", "--config", str(config), "--out",
                str(out), "--workers", "1"]
-    first = subprocess.Popen(command + ["--runs", "200"], stdout=subprocess.PIPE,
+    first = subprocess.Popen(command + ["--runs", "1000"], stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True)
     try:
         deadline = time.monotonic() + 120
@@ -139,5 +139,5 @@ def test_adversarial_outputs_second_writer_process_is_refused(tmp_path):
             first.kill()
             first.wait()
     rows = summary.read_runs(out / "runs.csv")
-    assert len(rows) == 400
-    assert strict_load(out / "manifest.json")["runs"] == 200
+    assert len(rows) == 2000
+    assert strict_load(out / "manifest.json")["runs"] == 1000
