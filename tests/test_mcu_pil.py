@@ -14,7 +14,7 @@ import pytest
 
 from wmr_asmc.model.config import scenario
 
-from test_mcu_toolchain import BUILD, MCU, kv, run_fw
+from helpers.mcu import BUILD, MCU, kv, run_fw
 
 from wmr_asmc.mcu.pil import replay_io
 
@@ -102,6 +102,16 @@ def test_replay_handwritten_step_agrees_with_generated(recorded, tmp_path):
     handwritten, _ = replay(path, tmp_path, "handwritten")
     scale = np.abs(generated["torque"]).max()
     assert np.abs(handwritten["torque"] - generated["torque"]).max() <= TORQUE_REL_TOL * scale
+
+
+def test_replay_handwritten_guarded_step_agrees_with_generated(recorded, tmp_path):
+    # The guarded yardstick the bench traces: same statuses and torques.
+    _, _, path = recorded
+    generated, _ = replay(path, tmp_path)
+    guarded, _ = replay(path, tmp_path, "handwritten_guarded")
+    assert np.array_equal(guarded["status"], generated["status"])
+    scale = np.abs(generated["torque"]).max()
+    assert np.abs(guarded["torque"] - generated["torque"]).max() <= TORQUE_REL_TOL * scale
 
 
 def bench(path, stride):

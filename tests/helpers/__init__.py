@@ -1,1 +1,1 @@
-"""Helpers shared by tests (never import another test module)."""
+"""Helpers shared by several test modules (never import one test module from another)."""
