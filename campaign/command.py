@@ -26,6 +26,7 @@ from wmr_asmc.sim.divergence import first_divergence
 from wmr_asmc.util import files as output
 from wmr_asmc.util.arguments import positive_int
 from wmr_asmc.util.destination import Destination
+from wmr_asmc.util.progress import significant
 
 from . import backend, cluster, runner, summary
 from .sampling import Ranges, draw
@@ -148,22 +149,27 @@ def run(args: argparse.Namespace) -> int:
         summary.write_summary(out.path("summary.json"), content)
         if args.plot:
             from . import plots
-            plots.write_distributions(summary.read_runs(args.out / "runs.csv"), args.out)
+            title = plots.campaign_title(config, args.runs, args.seed)
+            plots.write_distributions(summary.read_runs(args.out / "runs.csv"), args.out, title)
             out.path("metric_distributions.png")
             worst_seed = content["worst"]["seed"]
             plots.write_worst_path(_series_tables(config, worst_seed, args.backend),
-                                   worst_seed, args.out)
+                                   worst_seed, args.out, title,
+                                   draw(config, 0, worst_seed).control_rate,
+                                   config.scenario.duration)
             out.path("worst_path.png")
         out.finish(config=_effective(config), seed=args.seed, runs=args.runs,
                    backend=args.backend)
     for kind in CONTROLLERS:
         entry = content["controllers"][kind]
-        rate = entry["convergence_rate"]
-        print(f"{kind.upper():5s} converged {entry['converged']}/{entry['runs']} "
-              f"({rate:.1%}), {entry['runs'] - entry['finite']} diverged, median mse "
-              f"{entry['percentiles']['mse']['p50']}", file=sys.stderr)
-    print(f"{args.runs} runs x {len(CONTROLLERS)} controllers in {elapsed:.1f} s",
-          file=sys.stderr)
+        if not args.quiet:
+            print(f"{kind.upper():5s} converged {entry['converged']}/{entry['runs']} "
+                  f"({entry['convergence_rate']:.1%}), median mse "
+                  f"{significant(entry['percentiles']['mse']['p50'])}, "
+                  f"{entry['runs'] - entry['finite']} non-finite", file=sys.stderr)
+    if not args.quiet:
+        print(f"{args.runs} runs x {len(CONTROLLERS)} controllers in {elapsed:.3g} s",
+              file=sys.stderr)
     for name in out.written:
         print(args.out / name)
     return 0
@@ -197,7 +203,10 @@ def _replay(config, args: argparse.Namespace) -> int:
                              np.column_stack([table[n] for n in names]))
         if args.plot:
             from . import plots
-            plots.write_worst_path(tables, args.replay, folder)
+            plots.write_worst_path(tables, args.replay, folder,
+                                   plots.campaign_title(config, None, args.replay),
+                                   draw(config, 0, args.replay).control_rate,
+                                   config.scenario.duration)
             out.path("worst_path.png")
         out.finish(config=_effective(config), seed=args.replay, backend=args.backend)
     for name in out.written:

@@ -18,18 +18,18 @@ import concurrent.futures
 import os
 import signal
 import sys
-import time
 import uuid
 from collections import deque
 from typing import Callable, Iterator
 
 from wmr_asmc.model.parameters import CONTROLLERS, Config
+from wmr_asmc.util.progress import Progress
 
 from . import backend
 from .sampling import SAMPLED_COLUMNS, Ranges, RunSample, draw, run_seed
 
-__all__ = ["COLUMNS", "run_batch", "run_campaign", "iterate_campaign", "Progress",
-           "WINDOW_PER_WORKER", "batch_size"]
+__all__ = ["COLUMNS", "run_batch", "run_campaign", "iterate_campaign", "WINDOW_PER_WORKER",
+           "batch_size"]
 
 #: runs.csv columns, in order: the sampled run, the controller, its numbers.
 COLUMNS = SAMPLED_COLUMNS + ["controller"] + backend.METRIC_COLUMNS
@@ -48,29 +48,6 @@ def run_batch(config: Config, samples: list[RunSample], simulator: str | None = 
 
 def _draw_batch(config: Config, ranges: Ranges, indices: range, seeds) -> list[RunSample]:
     return [draw(config, index, seeds(index), ranges) for index in indices]
-
-
-class Progress:
-    """A one-line progress bar on stderr (runs done, rate, time left)."""
-
-    def __init__(self, total: int, enabled: bool = True, stream=sys.stderr):
-        self.total, self.enabled, self.stream = total, enabled, stream
-        self.done, self.start = 0, time.perf_counter()
-
-    def advance(self, count: int) -> None:
-        self.done += count
-        if not self.enabled:
-            return
-        elapsed = time.perf_counter() - self.start
-        rate = self.done / elapsed if elapsed > 0 else 0.0
-        left = (self.total - self.done) / rate if rate > 0 else 0.0
-        width = 30
-        filled = int(width * self.done / max(1, self.total))
-        print(f"\r  [{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total} runs"
-              f"  {rate:6.1f} runs/s  {left:5.0f} s left", end="", file=self.stream,
-              flush=True)
-        if self.done >= self.total:
-            print(file=self.stream, flush=True)
 
 
 def batch_size(runs: int, workers: int) -> int:
@@ -152,10 +129,17 @@ def _dask(config, batches, cluster, progress, simulator) -> Iterator[dict]:
     def wait_any(handles):
         done = wait(handles, return_when="FIRST_COMPLETED").done
         future = next(iter(done))
+        progress.set_note(_workers(client))
         return future, clusters.result(future)
 
     yield from _ordered(submit, wait_any, batches,
                         WINDOW_PER_WORKER * max(1, cluster.workers), progress)
+
+
+def _workers(client) -> str:
+    """The Dask cluster's worker count, for the progress line."""
+    count = len(client.nthreads())
+    return f"{count} Dask worker{'s' if count != 1 else ''}"
 
 
 def iterate_campaign(config: Config, runs: int, seed: int, ranges: Ranges = Ranges(),
@@ -184,10 +168,13 @@ def iterate_campaign(config: Config, runs: int, seed: int, ranges: Ranges = Rang
     size = batch_size(runs, cluster.workers if cluster is not None else workers)
     batches = (_draw_batch(config, ranges, range(start, min(runs, start + size)), seed_of)
                for start in range(0, runs, size))
-    bar = Progress(runs, progress)
-    if cluster is not None:
-        return _dask(config, batches, cluster, bar, simulator)
-    return _local(config, batches, workers, bar, simulator)
+    with Progress(runs, "runs", "sweep", enabled=progress) as bar:
+        if cluster is not None:
+            bar.set_note(_workers(cluster.client))
+            yield from _dask(config, batches, cluster, bar, simulator)
+        else:
+            bar.set_note(f"{workers} local worker{'s' if workers != 1 else ''}")
+            yield from _local(config, batches, workers, bar, simulator)
 
 
 def run_campaign(config: Config, runs: int, seed: int, ranges: Ranges = Ranges(),

@@ -28,6 +28,10 @@ GROUPS = [
         ("WMR_NP_PLANT", "WMR_PLANT_PARAMETER", "PLANT_PARAMETERS"),
         ("WMR_NP_MOTOR", "WMR_MOTOR_PARAMETER", "MOTOR_PARAMETERS"),
         ("WMR_NCSV", "WMR_CSV", "CSV_COLUMNS"),
+        ("WMR_NTRUTH", "WMR_TRUTH", "TRUTH"),
+        ("WMR_NLYAPUNOV_SAMPLE", "WMR_LYAPUNOV_SAMPLE", "LYAPUNOV_SAMPLE"),
+        ("WMR_NMETRICS_ACCUMULATOR", "WMR_METRICS_ACCUMULATOR", "METRICS_ACCUMULATOR"),
+        ("WMR_NMETRICS", "WMR_METRIC", "METRICS"),
     )
 ]
 
@@ -46,7 +50,8 @@ def dimensions_header() -> str:
         groups.append({"size": size, "prefix": prefix, "list_name": list_name, "what": what,
                        "entries": [{"name": enum_name(prefix, entry), "comment": comments.get(entry)}
                                    for entry in entries]})
-    return render("dimensions.h.j2", groups=groups, csv_header=",".join(names.CSV_COLUMNS))
+    return render("dimensions.h.j2", groups=groups, csv_header=",".join(names.CSV_COLUMNS),
+                  metric_names=", ".join(f'"{n}"' for n in names.METRICS))
 
 
 def banner_text() -> str:

@@ -23,6 +23,7 @@ from wmr_asmc.model.parameters import CONTROLLERS, Config
 from wmr_asmc.util import files as output
 from wmr_asmc.util.destination import Destination
 from wmr_asmc.util.errors import RunFailure
+from wmr_asmc.util.progress import Progress, significant
 
 from .divergence import first_divergence
 from .running_metrics import TrackingAccumulator
@@ -85,7 +86,9 @@ def run(args: argparse.Namespace) -> int:
     family = [f"{stem}.csv", f"{stem}_metrics.json", f"{stem}.png"]
     with Destination(args.out, expected_bytes=expected_bytes(config, args.plot),
                      command=command, family=family) as out:
-        result = _stream(config, out.path(f"{stem}.csv"), progress=not args.quiet)
+        with Progress(config.scenario.duration, "s", f"simulate {stem}",
+                      enabled=not args.quiet) as bar:
+            result = _stream(config, out.path(f"{stem}.csv"), progress=bar.set_done)
         document = {"scenario": stem, "preset": config.preset, "metrics": result["metrics"],
                     "status": result["status"], "diverged_at": result["diverged_at"]}
         if result["reason"]:
@@ -97,6 +100,11 @@ def run(args: argparse.Namespace) -> int:
             out.path(f"{stem}.png")
         out.finish(config=dataclasses.asdict(config), seed=None, status=result["status"],
                    diverged_at=result["diverged_at"])
+    values = result["metrics"]
+    if not args.quiet and result["status"] == "ok":
+        print(f"{stem}: mse {significant(values['mse'])}, final error "
+              f"{significant(values['final_error'])}, torque TV "
+              f"{significant(values['torque_variation'])} N m/s", file=sys.stderr)
     for name in out.written:
         print(args.out / name)
     if result["status"] == "diverged":
@@ -106,36 +114,37 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _stream(config: Config, csv_path: Path, progress: bool) -> dict:
-    """Simulate ``config`` into ``csv_path`` chunk by chunk; metrics, status, figure data."""
+def _stream(config: Config, csv_path: Path, progress) -> dict:
+    """Simulate ``config`` into ``csv_path`` chunk by chunk; metrics, status, figure data.
+
+    ``progress``: called with the simulated time reached [s], or None.
+    """
     stride = max(1, math.ceil(_samples(config) / FIGURE_POINTS))
     accumulator = TrackingAccumulator()
     kept, seen, last = [], 0, None
     status, diverged_at, reason = "ok", None, None
     with np.errstate(all="ignore"), output.CsvStream(csv_path, names.CSV_COLUMNS) as csv:
-        for rows, _ in chunks(config, progress):
+        for rows, truth, _ in chunks(config, progress=progress):
             where = first_divergence(rows)
             if where is not None:
                 index, reason = where
                 status, diverged_at = "diverged", float(rows[index, 0])
-                rows = rows[:index]
+                rows, truth = rows[:index], truth[:index]
             csv.write(rows)
-            accumulator.add(rows)
+            accumulator.add(rows, truth)
             if rows.shape[0]:
                 positions = np.arange(seen, seen + rows.shape[0])
                 kept.append(rows[positions % stride == 0])
                 last = rows[-1:]
                 seen += rows.shape[0]
             if status == "diverged":
-                if progress:
-                    print(file=sys.stderr)
                 break
         csv.commit()
     figure = None
     if seen:
         data = np.vstack(kept + ([last] if (seen - 1) % stride else []))
         figure = Run(config=config, data=data, final_plant_state=data[-1, 1:6],
-                     final_controller_state=np.zeros(4))
+                     final_controller_state=np.zeros(len(names.CONTROLLER_STATE)))
     return {"metrics": accumulator.result(), "status": status, "diverged_at": diverged_at,
             "reason": reason, "figure": figure}
 

@@ -15,6 +15,7 @@ from wmr_asmc.model import config as configuration
 
 from wmr_asmc.util import files as output
 from wmr_asmc.util.destination import Destination
+from wmr_asmc.util.progress import Progress
 
 from . import metrics
 from .simulate import simulate
@@ -42,15 +43,24 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
-def reproduce(preset: str = "paper", progress: bool = False) -> dict:
-    """(trajectory, controller) -> Run for the four cases of Table 1."""
+def reproduce(preset: str = "paper", progress: bool = False,
+              scenarios: tuple[str, ...] = ("line", "eight")) -> dict:
+    """(scenario, controller) -> Run for each scenario with SMC and ASMC.
+
+    One progress bar over the simulated time of all runs, named after the
+    run in progress.
+    """
+    configs = {(name, controller): configuration.scenario(name, controller, preset=preset)
+               for name in scenarios for controller in ("smc", "asmc")}
+    total = sum(config.scenario.duration for config in configs.values())
     runs = {}
-    for trajectory in ("line", "eight"):
-        for controller in ("smc", "asmc"):
-            if progress:
-                print(f"{trajectory} / {controller}:", file=__import__("sys").stderr)
-            config = configuration.scenario(trajectory, controller, preset=preset)
-            runs[trajectory, controller] = simulate(config, progress=progress)
+    with Progress(total, "s", "table1", enabled=progress) as bar:
+        for (name, controller), config in configs.items():
+            bar.set_item(f"{name}/{controller}")
+            offset = bar.done
+            runs[name, controller] = simulate(
+                config, progress=lambda reached, offset=offset: bar.set_done(offset + reached))
+            bar.set_done(offset + config.scenario.duration)
     return runs
 
 
@@ -71,40 +81,41 @@ def format_table(measured: dict) -> str:
 
 def run(args: argparse.Namespace) -> int:
     if args.out is None:
-        _table(args)
+        _table(args, ("line", "eight"))
         return 0
     from wmr_asmc.model import names
 
     from . import figures
-    stems = [f"{t}_{c}" for t in ("line", "eight") for c in ("smc", "asmc")]
-    family = ["table1.json"] + [f"{stem}.csv" for stem in stems] + [
-        "fig_line.png", "fig_eight.png", "fig_payload.png"]
+    scenarios = ("line", "eight", "payload")
+    family = (["table1.json"] + [f"{t}_{c}.csv" for t in ("line", "eight") for c in ("smc", "asmc")]
+              + [f"fig_{name}.png" for name in scenarios])
     command = getattr(args, "command_line", ["wmr-asmc", "table1"])
+    # The destination is checked (and locked) before the runs start.
     with Destination(args.out, expected_bytes=60_000_000, command=command,
                      family=family) as out:
-        runs, measured = _table(args)
+        runs, measured = _table(args, scenarios)
         output.write_json(out.path("table1.json"), [
             {"trajectory": t, "controller": c, "metrics": m,
              "paper": PAPER_TABLE1[t, c]} for (t, c), m in measured.items()])
         for (trajectory, controller), result in runs.items():
+            if trajectory == "payload":
+                continue
             output.write_csv(out.path(f"{trajectory}_{controller}.csv"), names.CSV_COLUMNS,
                              result.data)
-        for trajectory in ("line", "eight"):
-            pair = {c: runs[trajectory, c] for c in ("smc", "asmc")}
-            figures.write_figures(pair, args.out, f"fig_{trajectory}")
-            out.path(f"fig_{trajectory}.png")
-        payload = {c: simulate(configuration.scenario("payload", c, preset=args.preset))
-                   for c in ("smc", "asmc")}
-        figures.write_figures(payload, args.out, "fig_payload")
-        out.path("fig_payload.png")
+        for name in scenarios:
+            pair = {c: runs[name, c] for c in ("smc", "asmc")}
+            figures.write_figures(pair, args.out, f"fig_{name}")
+            out.path(f"fig_{name}.png")
         out.finish(config={"preset": args.preset}, seed=None)
     print(f"figures and data written to {args.out}")
     return 0
 
 
-def _table(args: argparse.Namespace):
-    runs = reproduce(args.preset, progress=not args.quiet)
-    measured = {case: metrics.tracking_metrics(result.table) for case, result in runs.items()}
+def _table(args: argparse.Namespace, scenarios: tuple[str, ...]):
+    """Simulate, print Table 1; the runs and their metrics."""
+    runs = reproduce(args.preset, progress=not args.quiet, scenarios=scenarios)
+    measured = {case: metrics.tracking_metrics(result.table) for case, result in runs.items()
+                if case[0] != "payload"}
     print(f"Table 1 (preset {args.preset}; theta_e wrapped; chatter = mean |v_r - v| "
           "as the paper defines it; torque TV = real chattering)")
     print(format_table(measured))

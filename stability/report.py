@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import json
+import math
+from typing import Callable
 
 import numpy as np
 
 from wmr_asmc.model.parameters import Config
 from wmr_asmc.sim.simulate import simulate
-from wmr_asmc.util.files import strict
 
 from . import claims, sampled_data
 
@@ -25,13 +26,19 @@ def settled_gain(config: Config) -> tuple[float, float]:
 
 
 def run_check(config: Config, settings: claims.Settings | None = None,
-              only: list[str] | None = None) -> list[dict]:
-    """Every result, in the order of :data:`ALL_CLAIMS`."""
+              only: list[str] | None = None,
+              on_claim: Callable[[str], None] | None = None) -> list[dict]:
+    """Every result, in the order of :data:`ALL_CLAIMS`.
+
+    ``on_claim(name)``, when given, is called as each check starts (progress).
+    """
     unknown = set(only or []) - set(ALL_CLAIMS)
     if unknown:
         raise ValueError(f"unknown claims {sorted(unknown)}; allowed: {', '.join(ALL_CLAIMS)}")
-    results = claims.check_claims(config, settings, only)
+    results = claims.check_claims(config, settings, only, on_claim)
     if only is None or "sampled_data" in only:
+        if on_claim is not None:
+            on_claim("sampled_data")
         settled = None
         if config.scenario.controller == "asmc" and not all(b > 0 for b in config.adaptive.gamma_max):
             settled = settled_gain(config)
@@ -39,8 +46,21 @@ def run_check(config: Config, settings: claims.Settings | None = None,
     return results
 
 
+def _clean(value):
+    """JSON-safe: non-finite numbers become null, numpy scalars plain floats."""
+    if isinstance(value, dict):
+        return {str(k): _clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    if isinstance(value, (np.floating, np.integer)):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
 def to_json(results: list[dict]) -> str:
-    return json.dumps(strict(results), indent=2, allow_nan=False)
+    return json.dumps(_clean(results), indent=2, allow_nan=False)
 
 
 #: The coordinates that explain each claim's worst point (the JSON has all).

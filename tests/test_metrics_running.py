@@ -16,8 +16,8 @@ def test_metrics_running_chunks_equal_whole_table(size):
     whole = metrics.tracking_metrics(run.table)
     accumulator = TrackingAccumulator()
     for first in range(0, run.data.shape[0], size):
-        accumulator.add(run.data[first:first + size])
-    assert accumulator.result() == pytest.approx(whole, rel=1e-12, abs=1e-15)
+        accumulator.add(run.data[first:first + size], run.truth[first:first + size])
+    assert accumulator.result() == whole
 
 
 def test_metrics_running_without_rows_is_not_a_number():
