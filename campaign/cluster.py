@@ -124,15 +124,16 @@ class Cluster:
 
 def connect(scheduler: str | None = None, scheduler_file: str | Path | None = None,
             connect_timeout: float = CONNECT_TIMEOUT, worker_timeout: float = WORKER_TIMEOUT,
-            stream=sys.stderr) -> Cluster:
+            stream=None) -> Cluster:
     """A :class:`Cluster` on the scheduler at ``scheduler`` or named in ``scheduler_file``.
 
     Parameters
     ----------
     connect_timeout : bound on reaching the scheduler (and on the file appearing) [s]
     worker_timeout : bound on waiting for the first worker [s]
-    stream : where the waiting and worker-count lines go
+    stream : where the waiting and worker-count lines go (default: sys.stderr now)
     """
+    stream = sys.stderr if stream is None else stream
     if scheduler_file is not None:
         address = _from_file(Path(scheduler_file), connect_timeout)
     else:

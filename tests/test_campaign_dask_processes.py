@@ -11,7 +11,6 @@ a malformed address) end within their bounds, in one line, with exit 4 or 2.
 from __future__ import annotations
 
 import http.server
-import re
 import socket
 import subprocess
 import sys
@@ -25,9 +24,9 @@ from helpers.processes import Started, dask_command
 CONFIG = """preset = "realistic"
 [scenario]
 trajectory = "eight"
-duration = 30.0
+duration = 60.0
 """
-RUNS = "120"
+RUNS = "300"
 
 
 def _free_port() -> int:
@@ -75,10 +74,12 @@ def test_campaign_dask_processes_survive_a_killed_worker(tmp_path, started):
     campaign = started.start(_sweep("--config", str(config), "--runs", RUNS, "--seed", "4",
                                     "--out", str(out), "--scheduler-file",
                                     str(scheduler_file), "--connect-timeout", "10"))
-    # Mid-run: the first batch is in, others are still running on both workers.
-    started.wait_for(campaign, "runs  ", 300)
-    progress = re.findall(r"(\d+)/" + RUNS + " runs", started.text(campaign))
-    assert progress and int(progress[-1]) < int(RUNS), started.text(campaign)
+    # Mid-run: rows are streaming into the temporary runs.csv, the campaign is not done.
+    deadline = time.monotonic() + 300
+    while not any(path.stat().st_size > 16384 for path in out.glob(".runs.csv.*.tmp")):
+        assert campaign.poll() is None and time.monotonic() < deadline, started.text(campaign)
+        time.sleep(0.02)
+    assert not (out / "runs.csv").exists()
     started.kill(workers[0])
     workers[0].wait(timeout=30)
     assert campaign.wait(timeout=600) == 0, started.text(campaign)
