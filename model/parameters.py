@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from dataclasses import field, make_dataclass, replace
 
+from wmr_asmc.util.errors import InputError
+
 from . import names, table
 from .entries import Source, Vector
 from .table import CONTROLLERS, ENGINES, PRESET_NAMES, TRAJECTORIES
@@ -37,7 +39,7 @@ __all__ = [
 ]
 
 
-class ConfigError(ValueError):
+class ConfigError(InputError):
     """A configuration value is missing, of the wrong type or out of range.
 
     The message always names the dotted key (``robot.mass``) and the allowed

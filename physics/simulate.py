@@ -38,6 +38,7 @@ from typing import Callable
 import casadi as ca
 import numpy as np
 
+from wmr_asmc.util.errors import RunFailure
 from wmr_asmc.model import closed_loop, functions, names, reference, robot as equations
 from wmr_asmc.model.parameters import Config
 
@@ -56,7 +57,7 @@ _FROM_CONTROLLER = ["x_e", "y_e", "theta_e", "e_v", "e_w", "s1", "s2", "gamma1",
                     "tau_r", "tau_l", "volt_r", "volt_l"]
 
 
-class PhysicsDiverged(RuntimeError):
+class PhysicsDiverged(RunFailure):
     """MuJoCo reported an unstable simulation (non-finite accelerations or state)."""
 
 

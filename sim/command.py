@@ -1,21 +1,43 @@
-"""``wmr-asmc simulate``: one scenario to CSV, metrics JSON and (optionally) figures."""
+"""``wmr-asmc simulate``: one scenario to CSV, metrics JSON and (optionally) figures.
+
+Rows stream to the CSV as the simulation produces them (memory does not grow
+with the duration) and the figures get a decimated copy.  A run that
+diverges (:mod:`sim.divergence`) stops there: the CSV holds the rows before
+the divergence, the metrics JSON says ``"status": "diverged"`` and
+``"diverged_at"``, and the verb fails with exit status 3 after writing them.
+"""
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import math
 import sys
 from pathlib import Path
 
-from wmr_asmc.model import config as configuration
-from wmr_asmc.model.parameters import CONTROLLERS, ENGINES, Config, ConfigError
+import numpy as np
 
+from wmr_asmc.model import config as configuration
+from wmr_asmc.model import names
+from wmr_asmc.model.parameters import CONTROLLERS, ENGINES, Config, ConfigError
 from wmr_asmc.util import files as output
+from wmr_asmc.util.destination import Destination
+from wmr_asmc.util.errors import RunFailure
 from wmr_asmc.util.progress import Progress, significant
 
 from . import metrics
-from .simulate import simulate
+from .divergence import first_divergence
+from .running_metrics import TrackingAccumulator
+from .simulate import Run, chunks
 
-__all__ = ["add_arguments", "run", "resolve_config"]
+__all__ = ["add_arguments", "run", "resolve_config", "output_stem", "FIGURE_POINTS",
+           "expected_bytes"]
+
+#: Most rows a figure keeps (evenly decimated; the CSV keeps every row).
+FIGURE_POINTS = 20000
+#: Bytes of one CSV value as written (%.17g plus the comma), an upper bound.
+_VALUE_BYTES = 25
+_FIGURE_BYTES = 2_000_000
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -47,50 +69,121 @@ def resolve_config(args: argparse.Namespace) -> Config:
     return config
 
 
-def _simulator(args: argparse.Namespace, config: Config):
-    """``simulate(config, progress)`` of the config's plant (the CLI supplies
-    every engine as ``args.plants``; without it only the model's plant runs)."""
-    plants = getattr(args, "plants", None)
-    if plants is not None:
-        return plants.simulate
-    if config.plant.engine != "model":
-        raise ConfigError(f"plant.engine = {config.plant.engine!r}: run it through the "
-                          "wmr-asmc command line")
-    return simulate
+def output_stem(args: argparse.Namespace, config: Config) -> str:
+    """``<scenario>_<controller>`` for a named scenario (``payload_asmc``), else
+    ``<trajectory>_<controller>``: two scenarios never write the same files."""
+    name = args.scenario if args.scenario is not None else config.scenario.trajectory
+    return f"{name}_{config.scenario.controller}"
+
+
+def _samples(config: Config) -> int:
+    return int(round(config.scenario.duration / config.sample_period)) + 1
+
+
+def expected_bytes(config: Config, plot: bool) -> int:
+    """A bound on what one simulate run writes [bytes]."""
+    return _samples(config) * len(names.CSV_COLUMNS) * _VALUE_BYTES + (_FIGURE_BYTES if plot
+                                                                       else 0) + 10_000
 
 
 def run(args: argparse.Namespace) -> int:
     config = resolve_config(args)
     _warn_about_sampling(config)
-    stem = f"{config.scenario.trajectory}_{config.scenario.controller}"
-    with Progress(config.scenario.duration, "s", f"simulate {stem}",
-                  enabled=not args.quiet) as bar:
-        result = _simulator(args, config)(config, progress=bar.set_done)
-    csv_path = args.out / f"{stem}.csv"
-    output.write_csv(csv_path, list(result.columns), result.data)
-    values = metrics.tracking_metrics(result.table)
-    output.write_json(args.out / f"{stem}_metrics.json",
-                      {"scenario": stem, "preset": config.preset,
-                       "plant": config.plant.engine, "metrics": values})
-    written = [csv_path, args.out / f"{stem}_metrics.json"]
-    if args.plot:
-        runs = {config.scenario.controller: result}
-        if getattr(args, "plants", None) is not None:
-            written += args.plants.write_figures(runs, args.out, stem)
-        else:
-            from . import figures
-            written += figures.write_figures(runs, args.out, stem)
-    if not args.quiet:
+    stem = output_stem(args, config)
+    command = getattr(args, "command_line", ["wmr-asmc", "simulate"])
+    family = [f"{stem}.csv", f"{stem}_metrics.json", f"{stem}.png",
+              f"{stem}_floor.png", f"{stem}_frames.png"]
+    with Destination(args.out, expected_bytes=expected_bytes(config, args.plot),
+                     command=command, family=family) as out:
+        with Progress(config.scenario.duration, "s", f"simulate {stem}",
+                      enabled=not args.quiet) as bar:
+            if config.plant.engine == "model":
+                result = _stream(config, out.path(f"{stem}.csv"), progress=bar.set_done)
+            else:
+                result = _whole(args, config, out.path(f"{stem}.csv"), progress=bar.set_done)
+        document = {"scenario": stem, "preset": config.preset, "plant": config.plant.engine,
+                    "metrics": result["metrics"], "status": result["status"],
+                    "diverged_at": result["diverged_at"]}
+        if result["reason"]:
+            document["diverged_reason"] = result["reason"]
+        output.write_json(out.path(f"{stem}_metrics.json"), document)
+        if args.plot and result["figure"] is not None:
+            runs = {config.scenario.controller: result["figure"]}
+            if config.plant.engine == "model":
+                from . import figures
+                written = figures.write_figures(runs, args.out, stem)
+            else:
+                written = args.plants.write_figures(runs, args.out, stem)
+            for path in written:
+                out.path(Path(path).name)
+        out.finish(config=dataclasses.asdict(config), seed=None, status=result["status"],
+                   diverged_at=result["diverged_at"])
+    values = result["metrics"]
+    if not args.quiet and result["status"] == "ok":
         print(f"{stem}: mse {significant(values['mse'])}, final error "
               f"{significant(values['final_error'])}, torque TV "
               f"{significant(values['torque_variation'])} N m/s", file=sys.stderr)
-    for path in written:
-        print(path)
+    for name in out.written:
+        print(args.out / name)
+    if result["status"] == "diverged":
+        raise RunFailure(f"the run diverged at t = {result['diverged_at']:g} s "
+                         f"({result['reason']}); the rows before it are in "
+                         f"{args.out / (stem + '.csv')}")
     return 0
 
 
+def _stream(config: Config, csv_path: Path, progress) -> dict:
+    """Simulate ``config`` into ``csv_path`` chunk by chunk; metrics, status, figure data.
+
+    ``progress``: called with the simulated time reached [s], or None.
+    """
+    stride = max(1, math.ceil(_samples(config) / FIGURE_POINTS))
+    accumulator = TrackingAccumulator()
+    kept, seen, last = [], 0, None
+    status, diverged_at, reason = "ok", None, None
+    with np.errstate(all="ignore"), output.CsvStream(csv_path, names.CSV_COLUMNS) as csv:
+        for rows, truth, _ in chunks(config, progress=progress):
+            where = first_divergence(rows)
+            if where is not None:
+                index, reason = where
+                status, diverged_at = "diverged", float(rows[index, 0])
+                rows, truth = rows[:index], truth[:index]
+            csv.write(rows)
+            accumulator.add(rows, truth)
+            if rows.shape[0]:
+                positions = np.arange(seen, seen + rows.shape[0])
+                kept.append(rows[positions % stride == 0])
+                last = rows[-1:]
+                seen += rows.shape[0]
+            if status == "diverged":
+                break
+        csv.commit()
+    figure = None
+    if seen:
+        data = np.vstack(kept + ([last] if (seen - 1) % stride else []))
+        figure = Run(config=config, data=data, final_plant_state=data[-1, 1:6],
+                     final_controller_state=np.zeros(len(names.CONTROLLER_STATE)))
+    return {"metrics": accumulator.result(), "status": status, "diverged_at": diverged_at,
+            "reason": reason, "figure": figure}
+
+
+def _whole(args: argparse.Namespace, config: Config, csv_path: Path, progress) -> dict:
+    """A plant other than the model's (MuJoCo): simulated whole, then written.
+
+    The CLI supplies every engine as ``args.plants`` (``sim`` cannot import
+    the physics package beside it); a physics instability raises RunFailure."""
+    plants = getattr(args, "plants", None)
+    if plants is None:
+        raise ConfigError(f"plant.engine = {config.plant.engine!r}: run it through the "
+                          "wmr-asmc command line")
+    result = plants.simulate(config, progress=progress)
+    output.write_csv(csv_path, list(result.columns), result.data)
+    return {"metrics": metrics.tracking_metrics(result.table), "status": "ok",
+            "diverged_at": None, "reason": None, "figure": result}
+
+
 def _warn_about_sampling(config: Config) -> None:
-    """Warn when the controller rate is too slow for the gains (stability checks)."""
+    """Warn when the controller rate is too slow for the gains (the model's sampled-data limit)."""
     from wmr_asmc.model.sampling import control_rate_warning
 
     message = control_rate_warning(config)

@@ -30,7 +30,7 @@ from wmr_asmc.model.parameters import Config, ConfigError
 
 from . import compiled
 
-__all__ = ["Run", "simulate", "rollout", "period_function", "continuous_heading", "CHUNK"]
+__all__ = ["Run", "simulate", "rollout", "chunks", "period_function", "continuous_heading", "CHUNK"]
 
 #: Samples per evaluation; progress is reported between chunks.
 CHUNK = 10000
@@ -117,6 +117,21 @@ def rollout(config: Config, noise: np.ndarray | None = None,
     ``noise``: (samples, len(PLANT_STATE)) measurement noise of the sampled
     controller (None: none).  Returns ``(rows, truth, plant_state, controller_state)``.
     """
+    parts = list(chunks(config, noise, progress, chunk))
+    last = parts[-1][2]
+    return (np.vstack([rows for rows, _, _ in parts]),
+            np.vstack([truth for _, truth, _ in parts]), last[0], last[1])
+
+
+def chunks(config: Config, noise: np.ndarray | None = None,
+           progress: Callable[[float], None] | None = None, chunk: int = CHUNK):
+    """The rows of :func:`rollout` chunk by chunk, so a caller can stream and stop early.
+
+    Yields ``(rows, truth, (plant_state, controller_state))`` per chunk of at
+    most ``chunk`` samples, the state being the one at the chunk's last row;
+    the rows are exactly those of :func:`rollout` (theta_r continuous across
+    chunks, the same bits as :func:`continuous_heading` on the whole run).
+    """
     kind = config.scenario.controller
     period = config.sample_period
     samples = int(round(config.scenario.duration / period)) + 1
@@ -131,8 +146,8 @@ def rollout(config: Config, noise: np.ndarray | None = None,
     plant = np.concatenate([np.asarray(config.scenario.q0, float), [0.0, 0.0]])
     state = np.asarray(config.initial_controller_state(), dtype=float)
     last = (plant, state)
-    data = np.empty((samples, len(names.CSV_COLUMNS)))
-    truth = np.empty((samples, len(names.TRUTH)))
+    heading = names.CSV_COLUMNS.index("theta_r")
+    unwrap = _Unwrap()
     done = 0
     while done < samples:
         count = min(chunk, samples - done)
@@ -140,19 +155,37 @@ def rollout(config: Config, noise: np.ndarray | None = None,
         chunk_noise = (np.zeros((count, len(names.PLANT_STATE))) if noise is None
                        else np.asarray(noise[done:done + count], dtype=float))
         if runner is not None:
+            data = np.empty((count, len(names.CSV_COLUMNS)))
+            truth = np.empty((count, len(names.TRUTH)))
             _, _, last, (plant, state) = runner.run(
-                plant, state, chunk_noise, times, step_dt, steps, gains, world,
-                data[done:done + count], truth[done:done + count])
+                plant, state, chunk_noise, times, step_dt, steps, gains, world, data, truth)
         else:
-            data[done:done + count], truth[done:done + count], last, (plant, state) = \
-                _interpreted(kind, count, plant, state, chunk_noise,
-                             *_references(config, times), times, step_dt, steps, gains, world)
+            data, truth, last, (plant, state) = _interpreted(
+                kind, count, plant, state, chunk_noise, *_references(config, times), times,
+                step_dt, steps, gains, world)
+        data[:, heading] = unwrap(data[:, heading])
         done += count
         if progress is not None:
             progress((done - 1) * period)
-    heading = names.CSV_COLUMNS.index("theta_r")
-    data[:, heading] = continuous_heading(data[:, heading])
-    return data, truth, last[0], last[1]
+        yield data, truth, last
+
+
+class _Unwrap:
+    """:func:`continuous_heading` over consecutive chunks, the same bits as on the whole."""
+
+    def __init__(self):
+        self.last, self.turns = None, 0.0
+
+    def __call__(self, raw: np.ndarray) -> np.ndarray:
+        joined = raw if self.last is None else np.concatenate([[self.last], raw])
+        steps = np.diff(joined)
+        jumps = np.where(steps > np.pi, -2 * np.pi, np.where(steps < -np.pi, 2 * np.pi, 0.0))
+        if self.last is None:
+            jumps = np.concatenate([[0.0], jumps])
+        # Sequential sums continued from the previous chunk (cumsum adds in order).
+        totals = np.cumsum(np.concatenate([[self.turns], jumps]))[1:]
+        self.last, self.turns = float(raw[-1]), float(totals[-1])
+        return raw + totals
 
 
 @functools.lru_cache(maxsize=16)

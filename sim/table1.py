@@ -17,6 +17,7 @@ from wmr_asmc.model import config as configuration
 from wmr_asmc.model.parameters import ENGINES, Config, ConfigError
 
 from wmr_asmc.util import files as output
+from wmr_asmc.util.destination import Destination
 from wmr_asmc.util.progress import Progress
 
 from . import metrics
@@ -129,35 +130,74 @@ def format_table(measured: dict, beside: dict | None = None) -> str:
 def run(args: argparse.Namespace) -> int:
     if args.plant != "model":
         return _run_beside(args)
+    if args.out is None:
+        _table(args, ("line", "eight"))
+        return 0
+    from wmr_asmc.model import names
+
+    from . import figures
+    scenarios = ("line", "eight", "payload")
+    family = (["table1.json"] + [f"{t}_{c}.csv" for t in ("line", "eight") for c in ("smc", "asmc")]
+              + [f"fig_{name}.png" for name in scenarios])
+    command = getattr(args, "command_line", ["wmr-asmc", "table1"])
+    # The destination is checked (and locked) before the runs start.
+    with Destination(args.out, expected_bytes=60_000_000, command=command,
+                     family=family) as out:
+        runs, measured = _table(args, scenarios)
+        output.write_json(out.path("table1.json"), [
+            {"trajectory": t, "controller": c, "metrics": m,
+             "paper": PAPER_TABLE1[t, c]} for (t, c), m in measured.items()])
+        for (trajectory, controller), result in runs.items():
+            if trajectory == "payload":
+                continue
+            output.write_csv(out.path(f"{trajectory}_{controller}.csv"), names.CSV_COLUMNS,
+                             result.data)
+        for name in scenarios:
+            pair = {c: runs[name, c] for c in ("smc", "asmc")}
+            figures.write_figures(pair, args.out, f"fig_{name}")
+            out.path(f"fig_{name}.png")
+        out.finish(config={"preset": args.preset or "paper"}, seed=None)
+    print(f"figures and data written to {args.out}")
+    return 0
+
+
+def _table(args: argparse.Namespace, scenarios: tuple[str, ...]):
+    """Simulate, print Table 1; the runs and their metrics."""
     preset = args.preset or "paper"
-    scenarios = ("line", "eight", "payload") if args.out is not None else ("line", "eight")
     runs = reproduce(preset, progress=not args.quiet, scenarios=scenarios)
     measured = {case: metrics.tracking_metrics(result.table) for case, result in runs.items()
                 if case[0] != "payload"}
     print(f"Table 1 (preset {preset}; theta_e wrapped; chatter = mean |v_r - v| "
           "as the paper defines it; torque TV = real chattering)")
     print(format_table(measured))
-    if args.out is not None:
-        from wmr_asmc.model import names
-
-        from . import figures
-        output.write_json(args.out / "table1.json", [
-            {"trajectory": t, "controller": c, "metrics": m,
-             "paper": PAPER_TABLE1[t, c]} for (t, c), m in measured.items()])
-        for (trajectory, controller), result in runs.items():
-            if trajectory == "payload":
-                continue
-            output.write_csv(args.out / f"{trajectory}_{controller}.csv", names.CSV_COLUMNS,
-                             result.data)
-        for name in scenarios:
-            pair = {c: runs[name, c] for c in ("smc", "asmc")}
-            figures.write_figures(pair, args.out, f"fig_{name}")
-        print(f"figures and data written to {args.out}")
-    return 0
+    return runs, measured
 
 
 def _run_beside(args: argparse.Namespace) -> int:
     """Table 1 with the rows of another plant beside the model's (same preset and rate)."""
+    if args.out is None:
+        _beside_table(args)
+        return 0
+    plant_cases = [(t, c) for t in ("line", "eight") for c in ("smc", "asmc")]
+    family = ["table1.json"] + [f"{t}_{c}_{args.plant}.csv" for t, c in plant_cases]
+    command = getattr(args, "command_line", ["wmr-asmc", "table1"])
+    # The destination is checked (and locked) before the runs start.
+    with Destination(args.out, expected_bytes=60_000_000, command=command,
+                     family=family) as out:
+        preset, measured, other, other_runs = _beside_table(args)
+        output.write_json(out.path("table1.json"), [
+            {"trajectory": t, "controller": c, "metrics": m, args.plant: other[t, c],
+             "paper": PAPER_TABLE1[t, c]} for (t, c), m in measured.items()])
+        for (trajectory, controller), result in other_runs.items():
+            output.write_csv(out.path(f"{trajectory}_{controller}_{args.plant}.csv"),
+                             list(result.columns), result.data)
+        out.finish(config={"preset": preset, "plant": args.plant}, seed=None)
+    print(f"data written to {args.out}")
+    return 0
+
+
+def _beside_table(args: argparse.Namespace):
+    """Simulate both plants, print the table; preset, both metrics, the other plant's runs."""
     preset = args.preset or "realistic"
     simulator = getattr(args, "plants", None)
     simulator = simulator.simulate if simulator is not None else None
@@ -172,12 +212,4 @@ def _run_beside(args: argparse.Namespace) -> int:
           f"model's plant, {label} = the physical robot; theta_e wrapped; chatter = "
           "mean |v_r - v|; torque TV = real chattering)")
     print(format_table(measured, {label: other}))
-    if args.out is not None:
-        output.write_json(args.out / "table1.json", [
-            {"trajectory": t, "controller": c, "metrics": m, args.plant: other[t, c],
-             "paper": PAPER_TABLE1[t, c]} for (t, c), m in measured.items()])
-        for (trajectory, controller), result in other_runs.items():
-            output.write_csv(args.out / f"{trajectory}_{controller}_{args.plant}.csv",
-                             list(result.columns), result.data)
-        print(f"data written to {args.out}")
-    return 0
+    return preset, measured, other, other_runs
