@@ -1,23 +1,29 @@
 """The hand-written float ASMC step (mcu/bench/handwritten), which the
 generated step's instruction count is compared against, must compute the
-same thing as the model's wmr_asmc_step; otherwise the comparison is void."""
+same thing as the model's wmr_asmc_step, under every adaptive law; otherwise
+the comparison is void."""
 import ctypes
 import subprocess
 
 import numpy as np
 import pytest
 
-from wmr_asmc.model import functions, limits
+from wmr_asmc.model import limits
 from wmr_asmc.model import names
 from wmr_asmc.model.config import scenario
+from wmr_asmc.model.table import ADAPTIVE_LAWS
 
+from helpers.handwritten import (changed_samples, law_config, model_outputs, random_inputs,
+                                 state_tolerance)
 from helpers.mcu import MCU
 
 from wmr_asmc.mcu.pil import replay_io
 
 SRC = MCU / "bench" / "handwritten" / "asmc_step.c"
+GENERATED = MCU.parent / "generated" / "float"
 FIELDS = [("torque", 2), ("voltage", 2), ("state_next", 4), ("surface", 2),
           ("velocity_error", 2), ("tracking_error", 3), ("saturated", 1)]
+TOLERANCE = 2e-5  # float against the double model, relative to max(1, |output|)
 
 
 class Out(ctypes.Structure):
@@ -28,8 +34,8 @@ class Out(ctypes.Structure):
 def hw_step(tmp_path_factory):
     lib = tmp_path_factory.mktemp("hw") / "libhw.so"
     subprocess.run(["gcc", "-O2", "-shared", "-fPIC", "-Wall", "-Wextra", "-Werror",
-                    "-Wdouble-promotion", "-fsingle-precision-constant", "-o", str(lib),
-                    str(SRC), "-lm"], check=True)
+                    "-Wdouble-promotion", "-fsingle-precision-constant",
+                    f"-I{GENERATED.parent}", "-o", str(lib), str(SRC), "-lm"], check=True)
     fn = ctypes.CDLL(str(lib)).hw_asmc_step
     fn.restype = None
 
@@ -41,41 +47,37 @@ def hw_step(tmp_path_factory):
     return call
 
 
-def random_inputs(rng, config):
-    pose = rng.uniform([-6, -6, -4], [6, 6, 4])
-    velocity = rng.uniform([-1, -3], [1, 3])
-    reference = np.concatenate([pose + rng.uniform(-1, 1, 3), rng.uniform([0, -1], [1.5, 1]),
-                                rng.uniform(-0.5, 0.5, 2)])
-    state = np.concatenate([rng.uniform(-0.5, 0.5, 2), rng.uniform(0, 60, 2)])
-    return pose, velocity, reference, state, np.array(config.controller_vector())
-
-
+@pytest.mark.parametrize("law", ADAPTIVE_LAWS)
 @pytest.mark.parametrize("preset", ["paper", "realistic"])
-def test_handwritten_asmc_step_matches_model_step(hw_step, preset):
-    config = scenario("eight", controller="asmc", preset=preset).with_values(
-        sim={"control_rate": 1000.0})
-    model_step = functions.controller_step("asmc")
+def test_handwritten_asmc_step_matches_model_step(hw_step, preset, law):
+    config = law_config(preset, law)
     rng = np.random.default_rng(7)
     saturated_seen = 0
+    samples = []
     for _ in range(300):
         inputs = random_inputs(rng, config)
-        want = dict(zip(functions.STEP_OUTPUTS,
-                        (np.asarray(v, float).ravel() for v in model_step(*inputs))))
+        want = model_outputs(inputs)
         got = hw_step(*inputs)
         saturated_seen += int(want["saturated"][0])
         assert got["saturated"] == pytest.approx(want["saturated"])
         for name, _ in FIELDS:
             scale = max(1.0, float(np.max(np.abs(want[name]))))
-            assert np.max(np.abs(got[name] - want[name])) <= 2e-5 * scale, (name, inputs)
+            allowed = (state_tolerance(inputs, want, TOLERANCE) if name == "state_next"
+                       else TOLERANCE * scale)
+            assert np.max(np.abs(got[name] - want[name])) <= allowed, (name, inputs)
+        samples.append((inputs, want))
     if preset == "realistic":
         assert saturated_seen > 10  # the voltage limit path was exercised
+    # The law moved the next state far beyond the tolerance on many samples (on
+    # the realistic preset most samples saturate and anti-windup freezes the law).
+    if law != "paper" and (preset == "paper" or law == "projection"):
+        assert changed_samples(samples, preset, law, 1e-3) >= 30
 
 
 # ---- the hand-written guarded step (the like-for-like yardstick) ----------
 # Its guard must take the typed API's decisions (wmr_asmc_controller_step,
 # generated/float), or "typed / hand-written guarded" compares unlike work.
 
-GENERATED = MCU.parent / "generated" / "float"
 GUARDED_SRC = [SRC, MCU / "bench" / "handwritten" / "asmc_guarded.c"] + [
     GENERATED / f"{name}.c" for name in ("wmr_asmc_controller", "wmr_controller", "wmr_asmc_step")]
 # Both steps on each row (16 inputs, its own WMR_NP_CONTROLLER parameters); per step: status,
@@ -134,7 +136,8 @@ def both_steps(tmp_path_factory):
     lib = folder / "libguarded.so"
     subprocess.run(["gcc", "-O2", "-shared", "-fPIC", "-std=c11", "-Wall", "-Wextra", "-Werror",
                     "-Wdouble-promotion", "-fsingle-precision-constant",
-                    f"-I{GENERATED}", f"-I{MCU / 'bench' / 'handwritten'}", "-o", str(lib),
+                    f"-I{GENERATED}", f"-I{GENERATED.parent}", f"-I{MCU / 'bench' / 'handwritten'}",
+                    "-o", str(lib),
                     str(folder / "harness.c"), *map(str, GUARDED_SRC), "-lm"], check=True)
     fn = ctypes.CDLL(str(lib)).both_steps
     pointer = np.ctypeslib.ndpointer(np.float32, flags="C_CONTIGUOUS")
@@ -174,6 +177,20 @@ def assert_same_decisions(typed, guarded, rows):
     return fault, differ
 
 
+def assert_same_numbers(typed, guarded, rows):
+    """A replay: every sample good for both, and the same outputs; the new
+    Gamma_hat (columns 15, 16) by its increment over the recorded one, which
+    is what the adaptive law decides and is far smaller than Gamma_hat."""
+    fault, differ = assert_same_decisions(typed, guarded, rows)
+    assert not fault.any() and not differ.size
+    for columns in (slice(1, 13), slice(13, 17)):
+        scale = max(1.0, float(np.abs(typed[:, columns]).max()))
+        assert np.abs(guarded[:, columns] - typed[:, columns]).max() <= 1e-4 * scale
+    increment = typed[:, 15:17] - rows[:, 14:16], guarded[:, 15:17] - rows[:, 14:16]
+    gamma = max(1.0, float(np.abs(rows[:, 14:16]).max()))
+    assert np.abs(increment[1] - increment[0]).max() <= 1e-6 * gamma  # ~16 float roundings
+
+
 def injected_rows(row, parameters):
     """One recorded sample with single elements set to NaN, +-Inf, to each
     side of every limit of model/limits.py, and to -0.0; plus two faults in
@@ -181,12 +198,8 @@ def injected_rows(row, parameters):
     base = np.concatenate([row, parameters]).astype(np.float32)
     bounds = [bound for name in limits.INPUT_NAMES for bound in limits.INPUT_LIMITS[name]]
     assert len(bounds) == len(base) == 16 + len(names.CONTROLLER_PARAMETERS)
-    # The hand-written step knows the paper's law and its 24 parameters; the
-    # adaptive-law parameters after them are the typed guard's alone
-    # (tests/test_hardening_c_api.py compares that guard with the Python one).
-    known = 16 + names.CONTROLLER_PARAMETERS.index("sample_period") + 1
     cases = []
-    for index, (low, high, _) in enumerate(bounds[:known]):
+    for index, (low, high, _) in enumerate(bounds):
         values = [np.nan, -np.nan, np.inf, -np.inf, high, low, -0.0, 0.0,
                   np.nextafter(np.float32(high), np.float32(np.inf)),
                   np.nextafter(np.float32(low), np.float32(-np.inf)),
@@ -216,18 +229,25 @@ def test_handwritten_guarded_step_takes_the_typed_api_decisions(both_steps, pres
     rows = replay_io.record_inputs(config).astype(np.float32)
     assert len(rows) >= 10_000
     typed, guarded = both_steps(rows, parameters, parameters)
-    fault, differ = assert_same_decisions(typed, guarded, rows)
-    assert not fault.any() and not differ.size  # the replay: every sample good, for both
-    # Same numbers too (the guarded wrapper passes the right fields through).
-    for columns in (slice(1, 13), slice(13, 17)):
-        scale = max(1.0, float(np.abs(typed[:, columns]).max()))
-        assert np.abs(guarded[:, columns] - typed[:, columns]).max() <= 1e-4 * scale
+    assert_same_numbers(typed, guarded, rows)
+
+    # The same samples under every robust adaptive law: the hand-written law
+    # must move Gamma_hat as the generated one does.
+    for law in ADAPTIVE_LAWS[1:]:
+        law_parameters = np.array(law_config(preset, law).controller_vector(), np.float32)
+        assert law_parameters[-4:].any(), law
+        law_typed, law_guarded = both_steps(rows, law_parameters, law_parameters)
+        assert_same_numbers(law_typed, law_guarded, rows)
+        # Samples where the law changed the new Gamma_hat (the dead zone only
+        # shows while the paper's law would grow it by more than a rounding).
+        moved = np.abs(law_typed[:, 15:17] - typed[:, 15:17]).max(axis=1) > 1e-5
+        assert moved.sum() >= 10, (law, moved.sum())
 
     rows, injected = injected_rows(rows[len(rows) // 2], parameters)
     typed, guarded = both_steps(rows, injected, parameters)
     _, differ = assert_same_decisions(typed, guarded, rows)
     assert typed[-1, 0] == guarded[-1, 0] == limits.Status.BAD_OUTPUT  # the overflow case
-    assert len(differ) <= 4  # only the subnormal divisors, of 442 samples
+    assert len(differ) <= 4  # only the subnormal divisors, of 486 samples
     for result in (typed, guarded):
         seen = set(result[:, 0].astype(int))
         assert seen == {int(s) for s in limits.Status}, seen

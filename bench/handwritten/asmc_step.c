@@ -2,10 +2,13 @@
  *
  * Same inputs, outputs and semantics as model.functions.controller_step("asmc")
  * (model/controller.py): kinematic controller (7), its exact time derivative,
- * PI surface (14), boundary-layer saturation (29), adaptive law (30)-(31),
- * closed-form E^-1 (11), motor inverse (48), voltage limit, anti-windup,
- * integral and Gamma_hat bounds, theta_e wrapped by atan2.  Written the way a
- * careful engineer would: every sine and cosine once, E^-1 in closed form.
+ * PI surface (14), boundary-layer saturation (29), adaptive law (30)-(31) with
+ * its robust modifications (sigma, e-modification, dead zone, projection:
+ * each off at 0, all off = (30)), closed-form E^-1 (11), motor inverse (48),
+ * voltage limit, anti-windup, integral and Gamma_hat bounds, theta_e wrapped
+ * by atan2.  Written the way a careful engineer would: every sine and cosine
+ * once, E^-1 in closed form, the modifications as one branch-free formula
+ * (the generated step, too, pays for all of them every call).
  * Compile with -DWMR_REAL=double or float (float uses the f math functions). */
 #include <math.h>
 
@@ -28,14 +31,39 @@ static real clip(real value, real low, real high)
     return value < low ? low : value > high ? high : value;
 }
 
+/* The tighter of two bounds where 0 means none. */
+static real tighter(real bound, real other)
+{
+    return other > 0 && (bound <= 0 || other < bound) ? other : bound;
+}
+
 int handwritten_asmc_step(const real pose[3], const real velocity[2], const real reference[7],
-                          const real state[4], const real p[24], real torque[2],
+                          const real state[4], const real p[WMR_NP_CONTROLLER], real torque[2],
                           real voltage[2], real state_next[4], real surface[2],
                           real velocity_error[2], real tracking_error[3], real *saturated)
 {
-    const real mass = p[0], inertia = p[1], half = p[2] / 2, radius = p[3];
-    const real resistance = p[4], torque_constant = p[5], back_emf = p[6], gear = p[7];
-    const real limit = p[8], k1 = p[9], k2 = p[10], k3 = p[11], beta = p[12], epsilon = p[13];
+    const real mass = p[WMR_CONTROLLER_PARAMETER_MASS];
+    const real inertia = p[WMR_CONTROLLER_PARAMETER_INERTIA];
+    const real half = p[WMR_CONTROLLER_PARAMETER_WHEEL_SEPARATION] / 2;
+    const real radius = p[WMR_CONTROLLER_PARAMETER_WHEEL_RADIUS];
+    const real resistance = p[WMR_CONTROLLER_PARAMETER_ARMATURE_RESISTANCE];
+    const real torque_constant = p[WMR_CONTROLLER_PARAMETER_TORQUE_CONSTANT];
+    const real back_emf = p[WMR_CONTROLLER_PARAMETER_BACK_EMF_CONSTANT];
+    const real gear = p[WMR_CONTROLLER_PARAMETER_GEAR_RATIO];
+    const real limit = p[WMR_CONTROLLER_PARAMETER_VOLTAGE_LIMIT];
+    const real k1 = p[WMR_CONTROLLER_PARAMETER_K1], k2 = p[WMR_CONTROLLER_PARAMETER_K2];
+    const real k3 = p[WMR_CONTROLLER_PARAMETER_K3], beta = p[WMR_CONTROLLER_PARAMETER_BETA];
+    const real epsilon = p[WMR_CONTROLLER_PARAMETER_EPSILON];
+    const real rho1 = p[WMR_CONTROLLER_PARAMETER_RHO_1], rho2 = p[WMR_CONTROLLER_PARAMETER_RHO_2];
+    const real sigma = p[WMR_CONTROLLER_PARAMETER_SIGMA];
+    const real e_modification = p[WMR_CONTROLLER_PARAMETER_E_MODIFICATION];
+    const real dead_zone = p[WMR_CONTROLLER_PARAMETER_DEAD_ZONE];
+    const real projection = p[WMR_CONTROLLER_PARAMETER_PROJECTION_BOUND];
+    const real period = p[WMR_CONTROLLER_PARAMETER_SAMPLE_PERIOD];
+    const real integral_limit[2] = {p[WMR_CONTROLLER_PARAMETER_INTEGRAL_LIMIT_1],
+                                    p[WMR_CONTROLLER_PARAMETER_INTEGRAL_LIMIT_2]};
+    const real gamma_bound[2] = {tighter(p[WMR_CONTROLLER_PARAMETER_GAMMA_MAX_1], projection),
+                                 tighter(p[WMR_CONTROLLER_PARAMETER_GAMMA_MAX_2], projection)};
     const real v = velocity[0], w = velocity[1];
     const real v_r = reference[3], w_r = reference[4];
     const real v_r_dot = reference[5], w_r_dot = reference[6];
@@ -56,6 +84,12 @@ int handwritten_asmc_step(const real pose[3], const real velocity[2], const real
     const real sat1 = clip(s1 / epsilon, -1, 1), sat2 = clip(s2 / epsilon, -1, 1);
     const real a1 = v_c_dot + beta * e_v + state[2] * sat1;
     const real a2 = w_c_dot + beta * e_w + state[3] * sat2;
+    /* (30): growth outside the dead zone, minus the sigma- and e-modification leak. */
+    const real m1 = FABS(s1), m2 = FABS(s2);
+    const real adapt1 = (m1 > dead_zone ? rho1 * s1 * sat1 : 0)
+                      - rho1 * (sigma + e_modification * m1) * state[2];
+    const real adapt2 = (m2 > dead_zone ? rho2 * s2 * sat2 : 0)
+                      - rho2 * (sigma + e_modification * m2) * state[3];
     /* E^-1 = [[m r/2, I r/(2R)], [m r/2, -I r/(2R)]]. */
     const real linear = mass * radius / 2 * a1, angular = inertia * radius / (2 * half) * a2;
     const real tau_r = linear + angular, tau_l = linear - angular;
@@ -63,7 +97,7 @@ int handwritten_asmc_step(const real pose[3], const real velocity[2], const real
     const real to_volt = resistance / (gear * torque_constant), emf = back_emf * gear;
     const real demand_r = to_volt * tau_r + emf * speed_r, demand_l = to_volt * tau_l + emf * speed_l;
     const int limited = limit > 0 && (FABS(demand_r) > limit || FABS(demand_l) > limit);
-    const int frozen = p[22] > 0 && limited;
+    const int frozen = p[WMR_CONTROLLER_PARAMETER_ANTI_WINDUP] > 0 && limited;
     real rate[4];
     int i;
     voltage[0] = limit > 0 ? clip(demand_r, -limit, limit) : demand_r;
@@ -72,22 +106,17 @@ int handwritten_asmc_step(const real pose[3], const real velocity[2], const real
     torque[1] = limited ? (voltage[1] - emf * speed_l) / to_volt : tau_l;
     rate[0] = frozen ? 0 : e_v;
     rate[1] = frozen ? 0 : e_w;
-    rate[2] = frozen ? 0 : p[16] * s1 * sat1;
-    rate[3] = frozen ? 0 : p[17] * s2 * sat2;
+    rate[2] = frozen ? 0 : adapt1;
+    rate[3] = frozen ? 0 : adapt2;
+    /* z + T_s dz/dt, then the bounds: clamping the advanced state is exact
+     * (a state at or past a bound and pushed outward ends on it either way),
+     * so no rate needs zeroing first. */
     for (i = 0; i < 2; ++i) {
-        const real bound = p[20 + i], value = state[i];
-        real next;
-        if (bound > 0 && ((value >= bound && rate[i] > 0) || (value <= -bound && rate[i] < 0)))
-            rate[i] = 0;
-        next = value + p[23] * rate[i];
+        const real bound = integral_limit[i], next = state[i] + period * rate[i];
         state_next[i] = bound > 0 ? clip(next, -bound, bound) : next;
     }
     for (i = 2; i < 4; ++i) {
-        const real bound = p[18 + i - 2], value = state[i];
-        real next;
-        if (bound > 0 && value >= bound && rate[i] > 0)
-            rate[i] = 0;
-        next = value + p[23] * rate[i];
+        const real bound = gamma_bound[i - 2], next = state[i] + period * rate[i];
         state_next[i] = bound > 0 && next > bound ? bound : next;
     }
     surface[0] = s1;

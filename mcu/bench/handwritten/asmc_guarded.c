@@ -44,30 +44,35 @@ int hw_inputs_valid(const float pose[HW_POSE], const float velocity[HW_VELOCITY]
         && within(reference[5], ACCELERATION_MAX) && within(reference[6], ACCELERATION_MAX)
         && within(state[0], STATE_MAX) && within(state[1], STATE_MAX)
         && within(state[2], STATE_MAX) && within(state[3], STATE_MAX)
-        && positive(p[0])     /* mass */
-        && positive(p[1])     /* inertia */
-        && positive(p[2])     /* wheel_separation */
-        && positive(p[3])     /* wheel_radius */
-        && positive(p[4])     /* armature_resistance */
-        && positive(p[5])     /* torque_constant */
-        && nonnegative(p[6])  /* back_emf_constant */
-        && positive(p[7])     /* gear_ratio */
-        && nonnegative(p[8])  /* voltage_limit */
-        && positive(p[9])     /* k1 */
-        && positive(p[10])    /* k2 */
-        && positive(p[11])    /* k3 */
-        && positive(p[12])    /* beta */
-        && positive(p[13])    /* epsilon */
-        && nonnegative(p[14]) /* switching_gain_1 */
-        && nonnegative(p[15]) /* switching_gain_2 */
-        && positive(p[16])    /* rho_1 */
-        && positive(p[17])    /* rho_2 */
-        && nonnegative(p[18]) /* gamma_max_1 */
-        && nonnegative(p[19]) /* gamma_max_2 */
-        && nonnegative(p[20]) /* integral_limit_1 */
-        && nonnegative(p[21]) /* integral_limit_2 */
-        && p[22] >= 0.0f && p[22] <= 1.0f /* anti_windup */
-        && positive(p[23]);   /* sample_period */
+        && positive(p[WMR_CONTROLLER_PARAMETER_MASS])
+        && positive(p[WMR_CONTROLLER_PARAMETER_INERTIA])
+        && positive(p[WMR_CONTROLLER_PARAMETER_WHEEL_SEPARATION])
+        && positive(p[WMR_CONTROLLER_PARAMETER_WHEEL_RADIUS])
+        && positive(p[WMR_CONTROLLER_PARAMETER_ARMATURE_RESISTANCE])
+        && positive(p[WMR_CONTROLLER_PARAMETER_TORQUE_CONSTANT])
+        && nonnegative(p[WMR_CONTROLLER_PARAMETER_BACK_EMF_CONSTANT])
+        && positive(p[WMR_CONTROLLER_PARAMETER_GEAR_RATIO])
+        && nonnegative(p[WMR_CONTROLLER_PARAMETER_VOLTAGE_LIMIT])
+        && positive(p[WMR_CONTROLLER_PARAMETER_K1])
+        && positive(p[WMR_CONTROLLER_PARAMETER_K2])
+        && positive(p[WMR_CONTROLLER_PARAMETER_K3])
+        && positive(p[WMR_CONTROLLER_PARAMETER_BETA])
+        && positive(p[WMR_CONTROLLER_PARAMETER_EPSILON])
+        && nonnegative(p[WMR_CONTROLLER_PARAMETER_SWITCHING_GAIN_1])
+        && nonnegative(p[WMR_CONTROLLER_PARAMETER_SWITCHING_GAIN_2])
+        && positive(p[WMR_CONTROLLER_PARAMETER_RHO_1])
+        && positive(p[WMR_CONTROLLER_PARAMETER_RHO_2])
+        && nonnegative(p[WMR_CONTROLLER_PARAMETER_GAMMA_MAX_1])
+        && nonnegative(p[WMR_CONTROLLER_PARAMETER_GAMMA_MAX_2])
+        && nonnegative(p[WMR_CONTROLLER_PARAMETER_INTEGRAL_LIMIT_1])
+        && nonnegative(p[WMR_CONTROLLER_PARAMETER_INTEGRAL_LIMIT_2])
+        && p[WMR_CONTROLLER_PARAMETER_ANTI_WINDUP] >= 0.0f
+        && p[WMR_CONTROLLER_PARAMETER_ANTI_WINDUP] <= 1.0f
+        && positive(p[WMR_CONTROLLER_PARAMETER_SAMPLE_PERIOD])
+        && nonnegative(p[WMR_CONTROLLER_PARAMETER_SIGMA])
+        && nonnegative(p[WMR_CONTROLLER_PARAMETER_E_MODIFICATION])
+        && nonnegative(p[WMR_CONTROLLER_PARAMETER_DEAD_ZONE])
+        && nonnegative(p[WMR_CONTROLLER_PARAMETER_PROJECTION_BOUND]);
 }
 
 static int all_finite(const float *values, int count)

@@ -2,7 +2,7 @@
  * a hand-written fault guard with the semantics of the typed generated API
  * wmr_asmc_controller_step, so the two can be compared like for like.
  *
- * Every sample, all 40 inputs (pose, velocity, reference, state and the 24
+ * Every sample, all 44 inputs (pose, velocity, reference, state and the 28
  * parameters, which are passed every call as in hw_asmc_step) are checked
  * against the limits of model/limits.py; a refusal, or a finite input whose
  * outputs come out non-finite, returns a fault status with an all-zero

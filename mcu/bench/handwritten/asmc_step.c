@@ -2,13 +2,6 @@
 
 #include <math.h>
 
-/* Parameter indices, model/names.py CONTROLLER_PARAMETERS. */
-enum {
-    P_MASS, P_INERTIA, P_SEPARATION, P_RADIUS, P_RA, P_KT, P_KB, P_GEAR, P_VMAX,
-    P_K1, P_K2, P_K3, P_BETA, P_EPS, P_K_SW1, P_K_SW2, P_RHO1, P_RHO2,
-    P_GMAX1, P_GMAX2, P_ILIM1, P_ILIM2, P_ANTIWINDUP, P_TS,
-};
-
 static float sat(float s, float eps)
 {
     const float x = s / eps;
@@ -24,11 +17,10 @@ static float clip(float value, float low, float high)
     return value < low ? low : (value > high ? high : value);
 }
 
-/* Rate that would push |value| past bound is zeroed (bound 0 = none). */
-static float hold_inside(float rate, float value, float bound)
+/* The tighter of two bounds where 0 means none. */
+static float tighter(float bound, float other)
 {
-    const int outward = (value >= bound && rate > 0.0f) || (value <= -bound && rate < 0.0f);
-    return (bound > 0.0f && outward) ? 0.0f : rate;
+    return (other > 0.0f && (bound <= 0.0f || other < bound)) ? other : bound;
 }
 
 void hw_asmc_step(const float pose[HW_POSE], const float velocity[HW_VELOCITY],
@@ -38,7 +30,8 @@ void hw_asmc_step(const float pose[HW_POSE], const float velocity[HW_VELOCITY],
     const float v = velocity[0], w = velocity[1];
     const float v_r = reference[3], w_r = reference[4];
     const float v_r_dot = reference[5], w_r_dot = reference[6];
-    const float k1 = p[P_K1], k2 = p[P_K2], k3 = p[P_K3], beta = p[P_BETA];
+    const float k1 = p[WMR_CONTROLLER_PARAMETER_K1], k2 = p[WMR_CONTROLLER_PARAMETER_K2];
+    const float k3 = p[WMR_CONTROLLER_PARAMETER_K3], beta = p[WMR_CONTROLLER_PARAMETER_BETA];
 
     /* (5): error in the robot frame */
     const float c = cosf(pose[2]), s = sinf(pose[2]);
@@ -61,22 +54,38 @@ void hw_asmc_step(const float pose[HW_POSE], const float velocity[HW_VELOCITY],
     /* (12), (14), (29), (30) */
     const float e_v = v_c - v, e_w = w_c - w;
     const float s1 = e_v + beta * state[0], s2 = e_w + beta * state[1];
-    const float sat1 = sat(s1, p[P_EPS]), sat2 = sat(s2, p[P_EPS]);
-    const float gamma_rate1 = p[P_RHO1] * s1 * sat1, gamma_rate2 = p[P_RHO2] * s2 * sat2;
+    const float sat1 = sat(s1, p[WMR_CONTROLLER_PARAMETER_EPSILON]);
+    const float sat2 = sat(s2, p[WMR_CONTROLLER_PARAMETER_EPSILON]);
+    /* (30): growth outside the dead zone, minus the sigma- and e-modification
+     * leak; one branch-free formula for every law (its parameters are 0
+     * unless selected, all 0 = (30)), as the generated step computes it. */
+    const float rho1 = p[WMR_CONTROLLER_PARAMETER_RHO_1], rho2 = p[WMR_CONTROLLER_PARAMETER_RHO_2];
+    const float sigma = p[WMR_CONTROLLER_PARAMETER_SIGMA];
+    const float e_modification = p[WMR_CONTROLLER_PARAMETER_E_MODIFICATION];
+    const float dead_zone = p[WMR_CONTROLLER_PARAMETER_DEAD_ZONE];
+    const float m1 = fabsf(s1), m2 = fabsf(s2);
+    const float gamma_rate1 = (m1 > dead_zone ? rho1 * s1 * sat1 : 0.0f)
+                            - rho1 * (sigma + e_modification * m1) * state[2];
+    const float gamma_rate2 = (m2 > dead_zone ? rho2 * s2 * sat2 : 0.0f)
+                            - rho2 * (sigma + e_modification * m2) * state[3];
 
     /* (31) with E^-1 in closed form: E = [[L, L], [A, -A]], L = 1/(m r), A = R/(I r) */
     const float a1 = v_c_dot + beta * e_v + state[2] * sat1;
     const float a2 = w_c_dot + beta * e_w + state[3] * sat2;
-    const float half_sep = 0.5f * p[P_SEPARATION], r = p[P_RADIUS];
-    const float lin = 0.5f * r * p[P_MASS] * a1;
-    const float ang = 0.5f * r * p[P_INERTIA] / half_sep * a2;
+    const float half_sep = 0.5f * p[WMR_CONTROLLER_PARAMETER_WHEEL_SEPARATION];
+    const float r = p[WMR_CONTROLLER_PARAMETER_WHEEL_RADIUS];
+    const float lin = 0.5f * r * p[WMR_CONTROLLER_PARAMETER_MASS] * a1;
+    const float ang = 0.5f * r * p[WMR_CONTROLLER_PARAMETER_INERTIA] / half_sep * a2;
     const float tau[2] = {lin + ang, lin - ang};
 
     /* (49), (48), driver limit */
     const float wheel[2] = {(v + half_sep * w) / r, (v - half_sep * w) / r};
-    const float to_volt = p[P_RA] / (p[P_GEAR] * p[P_KT]);
-    const float emf = p[P_KB] * p[P_GEAR];
-    const float vmax = p[P_VMAX];
+    const float gear = p[WMR_CONTROLLER_PARAMETER_GEAR_RATIO];
+    const float kt = p[WMR_CONTROLLER_PARAMETER_TORQUE_CONSTANT];
+    const float ra = p[WMR_CONTROLLER_PARAMETER_ARMATURE_RESISTANCE];
+    const float to_volt = ra / (gear * kt);
+    const float emf = p[WMR_CONTROLLER_PARAMETER_BACK_EMF_CONSTANT] * gear;
+    const float vmax = p[WMR_CONTROLLER_PARAMETER_VOLTAGE_LIMIT];
     float demanded[2], volt[2];
     int saturated = 0;
     for (int i = 0; i < 2; ++i) {
@@ -89,35 +98,27 @@ void hw_asmc_step(const float pose[HW_POSE], const float velocity[HW_VELOCITY],
     }
     for (int i = 0; i < 2; ++i) {
         out->voltage_v[i] = volt[i];
-        out->torque_nm[i] = saturated ? (p[P_GEAR] * p[P_KT] / p[P_RA]) * (volt[i] - emf * wheel[i])
-                                      : tau[i];
+        out->torque_nm[i] = saturated ? (gear * kt / ra) * (volt[i] - emf * wheel[i]) : tau[i];
     }
 
-    /* Anti-windup, bounds, and the sampled update z + T_s dz/dt */
-    const int frozen = p[P_ANTIWINDUP] > 0.0f && saturated;
-    float rate[4] = {e_v, e_w, gamma_rate1, gamma_rate2};
-    if (frozen) {
-        rate[0] = rate[1] = rate[2] = rate[3] = 0.0f;
-    }
-    rate[0] = hold_inside(rate[0], state[0], p[P_ILIM1]);
-    rate[1] = hold_inside(rate[1], state[1], p[P_ILIM2]);
+    /* Anti-windup, then z + T_s dz/dt and the bounds: clamping the advanced
+     * state is exact (a state at or past a bound and pushed outward ends on it
+     * either way), so no rate needs zeroing first. */
+    const int frozen = p[WMR_CONTROLLER_PARAMETER_ANTI_WINDUP] > 0.0f && saturated;
+    const float rate[4] = {frozen ? 0.0f : e_v, frozen ? 0.0f : e_w,
+                           frozen ? 0.0f : gamma_rate1, frozen ? 0.0f : gamma_rate2};
+    const float period = p[WMR_CONTROLLER_PARAMETER_SAMPLE_PERIOD];
+    const float projection = p[WMR_CONTROLLER_PARAMETER_PROJECTION_BOUND];
+    const float integral_limit[2] = {p[WMR_CONTROLLER_PARAMETER_INTEGRAL_LIMIT_1],
+                                     p[WMR_CONTROLLER_PARAMETER_INTEGRAL_LIMIT_2]};
+    const float gamma_bound[2] = {tighter(p[WMR_CONTROLLER_PARAMETER_GAMMA_MAX_1], projection),
+                                  tighter(p[WMR_CONTROLLER_PARAMETER_GAMMA_MAX_2], projection)};
     for (int i = 0; i < 2; ++i) {
-        const float gmax = p[P_GMAX1 + i];
-        if (gmax > 0.0f && state[2 + i] >= gmax && rate[2 + i] > 0.0f) {
-            rate[2 + i] = 0.0f;
-        }
-    }
-    for (int i = 0; i < 4; ++i) {
-        out->state_next[i] = state[i] + p[P_TS] * rate[i];
-    }
-    for (int i = 0; i < 2; ++i) {
-        const float ilim = p[P_ILIM1 + i], gmax = p[P_GMAX1 + i];
-        if (ilim > 0.0f) {
-            out->state_next[i] = clip(out->state_next[i], -ilim, ilim);
-        }
-        if (gmax > 0.0f) {
-            out->state_next[2 + i] = out->state_next[2 + i] > gmax ? gmax : out->state_next[2 + i];
-        }
+        const float integral = state[i] + period * rate[i];
+        const float gamma = state[2 + i] + period * rate[2 + i];
+        const float ilim = integral_limit[i], gmax = gamma_bound[i];
+        out->state_next[i] = ilim > 0.0f ? clip(integral, -ilim, ilim) : integral;
+        out->state_next[2 + i] = (gmax > 0.0f && gamma > gmax) ? gmax : gamma;
     }
 
     out->surface[0] = s1;

@@ -2,11 +2,14 @@
  * measured against (instructions per step). Same contract as the CasADi
  * Function wmr_asmc_step (model/functions.py, controller_step("asmc")):
  * same inputs in the same orders, same outputs, same saturation,
- * anti-windup and bounds, parameters passed every call (nothing cached at
- * init), so the two do the same work. No input guard: compare it with the
+ * anti-windup and bounds, same adaptive law (30) with its robust
+ * modifications (model/controller.py), parameters passed every call
+ * (nothing cached at init), so the two do the same work. No input guard: compare it with the
  * raw generated step; the guard's cost is measured separately. */
 #ifndef HANDWRITTEN_ASMC_STEP_H
 #define HANDWRITTEN_ASMC_STEP_H
+
+#include "wmr_dimensions.h"
 
 /* Orders follow model/names.py. */
 enum {
@@ -14,7 +17,7 @@ enum {
     HW_VELOCITY = 2,  /* v [m/s], w [rad/s] */
     HW_REFERENCE = 7, /* x_r, y_r, theta_r, v_r, w_r, v_r_dot, w_r_dot */
     HW_STATE = 4,     /* integral_v [m], integral_w [rad], gamma_1, gamma_2 */
-    HW_PARAMETERS = 24,
+    HW_PARAMETERS = WMR_NP_CONTROLLER, /* enum wmr_controller_parameter_index */
 };
 
 typedef struct {
