@@ -11,12 +11,10 @@ import pytest
 from wmr_asmc.codegen import compile as build
 from wmr_asmc.model.table import ADAPTIVE_LAWS
 
-from helpers.handwritten import (changed_samples, law_config, model_outputs, random_inputs,
+from helpers.handwritten import (FIELDS, changed_samples, law_config, model_outputs, random_inputs,
                                  state_tolerance)
 
 HANDWRITTEN = build.GENERATED.parent / "bench" / "handwritten"
-FIELDS = [("torque", 2), ("voltage", 2), ("state_next", 4), ("surface", 2),
-          ("velocity_error", 2), ("tracking_error", 3), ("saturated", 1)]
 #: Relative to max(1, |output|): double against double (other operation
 #: orders), float against double.
 TOLERANCE = {"double": 1e-10, "float": 2e-5}

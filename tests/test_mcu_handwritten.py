@@ -13,7 +13,7 @@ from wmr_asmc.model import names
 from wmr_asmc.model.config import scenario
 from wmr_asmc.model.table import ADAPTIVE_LAWS
 
-from helpers.handwritten import (changed_samples, law_config, model_outputs, random_inputs,
+from helpers.handwritten import (FIELDS, changed_samples, law_config, model_outputs, random_inputs,
                                  state_tolerance)
 from helpers.mcu import MCU
 
@@ -21,8 +21,6 @@ from wmr_asmc.mcu.pil import replay_io
 
 SRC = MCU / "bench" / "handwritten" / "asmc_step.c"
 GENERATED = MCU.parent / "generated" / "float"
-FIELDS = [("torque", 2), ("voltage", 2), ("state_next", 4), ("surface", 2),
-          ("velocity_error", 2), ("tracking_error", 3), ("saturated", 1)]
 TOLERANCE = 2e-5  # float against the double model, relative to max(1, |output|)
 
 
