@@ -10,8 +10,8 @@ from wmr_asmc.model import functions
 from wmr_asmc.model.config import scenario
 from wmr_asmc.model.table import ADAPTIVE_LAWS
 
-__all__ = ["FIELDS", "LAW_VALUES", "law_config", "model_outputs", "random_inputs", "state_tolerance",
-           "changed_samples"]
+__all__ = ["FIELDS", "LAW_VALUES", "law_config", "model_outputs", "random_inputs",
+           "state_tolerance", "changed_samples"]
 
 #: The outputs of wmr_asmc_step and of the hand-written steps, in order, and their sizes.
 FIELDS = [("torque", 2), ("voltage", 2), ("state_next", 4), ("surface", 2),
