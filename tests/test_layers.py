@@ -1,8 +1,9 @@
 """Layering you can see: a module imports only from layers below its own.
 
-Layers, lowest first: ``util`` and ``model``; ``codegen``, ``sim`` and
-``physics``; ``stability``, ``campaign`` and the PIL host code ``mcu`` (it
-records its replays from a simulation); the CLI (``wmr_asmc`` itself).
+Layers, lowest first: ``util`` (imports nothing of the project); ``model``;
+``codegen``, ``sim`` and ``physics``; ``stability``, ``campaign`` and the PIL
+host code ``mcu`` (it records its replays from a simulation); the CLI
+(``wmr_asmc`` itself).
 Imports inside one package are free.  Read from the source with ``ast``, so
 an import inside a function counts as much as one at the top.
 """
@@ -18,10 +19,10 @@ REPOSITORY = Path(__file__).resolve().parent.parent
 
 #: package -> (folder, layer)
 LAYERS = {
-    "util": ("util", 0), "model": ("model", 0),
-    "codegen": ("codegen", 1), "sim": ("sim", 1), "physics": ("physics", 1),
-    "stability": ("stability", 2), "campaign": ("campaign", 2), "mcu": ("mcu", 2),
-    "cli": ("wmr_asmc", 3),
+    "util": ("util", 0), "model": ("model", 1),
+    "codegen": ("codegen", 2), "sim": ("sim", 2), "physics": ("physics", 2),
+    "stability": ("stability", 3), "campaign": ("campaign", 3), "mcu": ("mcu", 3),
+    "cli": ("wmr_asmc", 4),
 }
 
 
