@@ -22,10 +22,13 @@ import numpy as np
 
 from wmr_asmc.model import closed_loop, names
 
-__all__ = ["tracking_metrics", "run_metrics", "wrap_angle", "METRIC_NAMES"]
+__all__ = ["tracking_metrics", "run_metrics", "wrap_angle", "METRIC_NAMES", "REPORTED_METRICS"]
 
 #: The Table 1 metrics (the first entries of :data:`model.names.METRICS`).
 METRIC_NAMES = names.METRICS[:names.METRICS.index("final_error") + 1]
+#: What a run's metrics JSON reports: Table 1's, and rms beside the paper's
+#: mean-norm "MSE" (the other definition its column may have).
+REPORTED_METRICS = [*METRIC_NAMES, "rms"]
 
 #: Rows per mapaccum evaluation (bounds its memory).
 _CHUNK = 20000
@@ -97,5 +100,4 @@ def tracking_metrics(table: dict[str, np.ndarray]) -> dict[str, float]:
     # Gains only enter V, which these metrics do not report.
     gains = np.ones(len(names.CONTROLLER_PARAMETERS))
     values = run_metrics(rows, truth, gains, adaptive=False, lyapunov=False)
-    # rms beside the paper's mean-norm "MSE": the other definition its column may have.
-    return {name: values[name] for name in [*METRIC_NAMES, "rms"]}
+    return {name: values[name] for name in REPORTED_METRICS}

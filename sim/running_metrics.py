@@ -39,11 +39,11 @@ class TrackingAccumulator:
         self.count += rows.shape[0]
 
     def result(self) -> dict[str, float]:
-        """:data:`sim.metrics.METRIC_NAMES`; NaN for a run with no rows."""
+        """:data:`sim.metrics.REPORTED_METRICS`; NaN for a run with no rows."""
         if self.count == 0:
-            return dict.fromkeys(metrics.METRIC_NAMES, float("nan"))
+            return dict.fromkeys(metrics.REPORTED_METRICS, float("nan"))
         final = metrics._functions()[3]
         with np.errstate(all="ignore"):
             values = np.asarray(final(self.state)).ravel()
         every = {name: float(value) for name, value in zip(names.METRICS, values)}
-        return {name: every[name] for name in metrics.METRIC_NAMES}
+        return {name: every[name] for name in metrics.REPORTED_METRICS}

@@ -22,5 +22,5 @@ def test_metrics_running_chunks_equal_whole_table(size):
 
 def test_metrics_running_without_rows_is_not_a_number():
     values = TrackingAccumulator().result()
-    assert sorted(values) == sorted(metrics.METRIC_NAMES)
+    assert sorted(values) == sorted(metrics.REPORTED_METRICS)
     assert all(value != value for value in values.values())

@@ -119,6 +119,6 @@ def test_package_wheel_runs_simulate_on_the_mujoco_plant(installed):
     done = _run(installed, "simulate", "--scenario", "eight-patch", "--controller", "smc",
                 "--out", "physical", "--quiet")
     assert done.returncode == 0, done.stderr
-    header = (installed[1] / "physical" / "eight_smc.csv").read_text().split("\n", 1)[0]
+    header = (installed[1] / "physical" / "eight-patch_smc.csv").read_text().split("\n", 1)[0]
     assert header.endswith(",slip_r,slip_l")
     assert list(Path(installed[2]["WMR_ASMC_CACHE"]).glob("physics_controller_smc_*.so"))
