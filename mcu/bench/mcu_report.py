@@ -132,8 +132,12 @@ def main():
     print(f"  stack high-water (painted, full 60 s run) {value(run, 'stack_used_bytes')} B")
     print(f"  worst sample, tick to actuation (quantised to 40) {value(run, 'worst_sample_insn_quantised')}"
           f" instructions; overruns {value(run, 'overruns')}")
-    controller = symbol_bytes(elf, r"^wmr_(asmc|controller)")
-    libm = symbol_bytes(elf, r"^(sinf|cosf|atan2f|fmaxf|fminf|__ieee754_(rem_pio2f|atan2f)|__kernel_(sinf|cosf|rem_pio2f))$")
+    # The controller's code is measured in the replay firmware, which links the
+    # typed API alone: the closed-loop firmware also links the generated plant
+    # and period Functions, which a robot's firmware does not carry.
+    replay_elf = build / "pil_replay.elf"
+    controller = symbol_bytes(replay_elf, r"^wmr_(asmc|controller|limits)")
+    libm = symbol_bytes(replay_elf, r"^(sinf|cosf|atan2f|fmaxf|fminf|__ieee754_(rem_pio2f|atan2f)|__kernel_(sinf|cosf|rem_pio2f))$")
     print(f"  controller code: generated step + typed API {controller} B, float libm it uses {libm} B")
     static = sh("python3", "./stack_graph.py", "--root", "reset_c", "--isr", "SysTick_Handler",
                 "--isr", "HardFault_Handler", "--indirect", "sense", "--indirect", "advance",
