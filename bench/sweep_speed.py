@@ -1,6 +1,6 @@
 """Wall time of a 1,000-run campaign of the 60 s eight at dt = 1 ms.
 
-Target (issue 6): under 60 s on this 2-core machine.  The same campaign runs
+Target: under 60 s on this 2-core machine.  The same campaign runs
 twice, on the local process pool and on a dask.distributed LocalCluster of
 the same size (2 worker processes, 1 thread each), and the two runs.csv are
 compared byte for byte; the Dask path's overhead is printed as a ratio.

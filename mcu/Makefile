@@ -105,7 +105,7 @@ clean:
 
 -include $(wildcard $(BUILD)/*.d $(BUILD)/*/*.d)
 
-# ---- Phase 2: generated controller --------------------------------------
+# ---- The generated controller --------------------------------------------
 # GEN_DIR holds the generated float C (wmr_*.c/.h).
 GEN_DIR ?= ../generated/$(PRECISION)
 # The typed float ASMC API: exactly the three files its header asks for.

@@ -4,7 +4,7 @@ The loop is :func:`model.closed_loop.period` (``wmr_<kind>_period``), the same
 Function the C simulator, the campaign and the firmware run; this module only
 samples the reference at the sample times (t_k, and t_k + dt/2, t_k + dt in
 continuous mode) and hands the state from one period to the next.  Two modes
-(spec section 8, ``sim.control_rate``): continuous (``control_rate = 0``, one
+(docs/configuration.md, ``sim.control_rate``): continuous (``control_rate = 0``, one
 RK4 step of the joint ODE of plant and controller per ``dt``) and sampled
 (the firmware step at each sample, its voltage held over ``steps_per_sample``
 plant RK4 steps).
@@ -48,7 +48,7 @@ class Run:
 
     @property
     def columns(self) -> tuple[str, ...]:
-        """Names of the columns of :attr:`data` (spec section 8)."""
+        """Names of the columns of :attr:`data` (docs/configuration.md)."""
         return tuple(names.CSV_COLUMNS)
 
     @property
@@ -61,7 +61,7 @@ class Run:
 
 
 def continuous_heading(raw: np.ndarray) -> np.ndarray:
-    """theta_r continuous, as spec section 3 wants it in the CSV [rad].
+    """theta_r continuous, as docs/configuration.md states for the CSV [rad].
 
     The reference gives atan2(y_r', x_r') in (-pi, pi] (the control law only
     needs its sine and cosine); a jump of more than pi between samples is a

@@ -1,4 +1,4 @@
-"""The paper's stability claims (spec section 5), each checked over a stated box.
+"""The paper's stability claims (docs/model.md, "Lyapunov claims"), each checked over a stated box.
 
 Every claim is "a derivative is <= 0 (or < 0) everywhere in a region".  It is
 checked by :func:`stability.search.maximise` of that derivative, taken by

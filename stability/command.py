@@ -21,7 +21,7 @@ __all__ = ["add_arguments", "run"]
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", type=Path,
-                        help="TOML scenario file (spec section 8); default: the paper preset")
+                        help="TOML scenario file (keys: docs/configuration.md); default: the paper preset")
     parser.add_argument("--json", action="store_true", help="print the results as JSON")
     parser.add_argument("--samples", type=positive_int, default=claims.Settings.samples,
                         help="seeded samples per objective (default %(default)s)")

@@ -19,7 +19,7 @@ trajectory = "eight"
 duration = 2.0
 """
 
-#: Public runs.csv columns named by issue 6 (sampled values, controller, results).
+#: Public runs.csv columns (sampled values, controller, results): a contract.
 REQUIRED_COLUMNS = ["run", "seed", "controller", "mass_scale", "inertia_scale",
                     "disturbance_amplitude", "disturbance_frequency", "x0", "y0", "theta0",
                     "position_noise", "heading_noise", "velocity_noise", "control_rate",

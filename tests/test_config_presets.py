@@ -1,4 +1,4 @@
-"""Presets of spec section 6: numbers of the table, and the project's safety
+"""Presets of docs/model.md: numbers of the table, and the project's safety
 features all off in ``paper`` (the paper's law exactly) and all on in ``realistic``."""
 
 from __future__ import annotations

@@ -177,7 +177,7 @@ def test_config_validation_integer_accepted_where_real_expected():
 def test_config_validation_preset_fills_unset_keys():
     loaded = config.from_toml('preset = "realistic"\n[robot]\nmass = 8.0\n')
     assert loaded.robot.mass == 8.0
-    # spec section 6, realistic preset
+    # docs/model.md, realistic preset
     assert loaded.robot.wheel_separation == pytest.approx(0.30)
     assert loaded.robot.wheel_radius == pytest.approx(0.03)
     assert loaded.motor.voltage_limit == pytest.approx(12.0)

@@ -7,7 +7,7 @@ import pytest
 
 from wmr_asmc.model import functions
 
-#: realistic preset motor (spec section 6): R_a, k_t, k_b, N
+#: realistic preset motor (docs/model.md): R_a, k_t, k_b, N
 MOTOR = [2.18, 0.0116, 0.0116, 30.0]
 
 

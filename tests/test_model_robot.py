@@ -8,7 +8,7 @@ import pytest
 
 from wmr_asmc.model import functions, robot
 
-#: (m, I, 2R, r): the two presets of spec section 6 and an arbitrary robot.
+#: (m, I, 2R, r): the two presets of docs/model.md and an arbitrary robot.
 ROBOTS = [(5.0, 2.5, 0.06, 0.15), (5.0, 2.5, 0.30, 0.03), (37.0, 0.8, 0.52, 0.1)]
 
 

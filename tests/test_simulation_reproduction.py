@@ -1,4 +1,4 @@
-"""The paper's qualitative claims (spec section 7) on the real simulation with
+"""The paper's qualitative claims (docs/model.md, Table 1) on the real simulation with
 the project's default gains (model/config.py).
 
 Bounds used here, and why:
