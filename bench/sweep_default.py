@@ -12,6 +12,7 @@ table (what README "Campaigns" shows).
 from __future__ import annotations
 
 import argparse
+import os
 import json
 import sys
 from pathlib import Path
@@ -55,7 +56,9 @@ def run(argv: list[str] | None = None) -> int:
     summaries = {}
     for name, file in CAMPAIGNS.items():
         out = args.out / name
-        config = REPOSITORY / "bench" / file
+        # Relative to where the bench runs, so the replay command it prints
+        # (into the README) names no machine's folders.
+        config = os.path.relpath(REPOSITORY / "bench" / file)
         code = main(["sweep", "--config", str(config), "--runs", str(args.runs), "--seed",
                      str(args.seed), "--out", str(out), "--plot", "--quiet"])
         if code != 0:
