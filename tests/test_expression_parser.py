@@ -46,9 +46,11 @@ _UNARY = {"sin": math.sin, "cos": math.cos, "tanh": math.tanh, "atan": math.atan
           "exp": math.exp,
           "abs": abs}
 def _atan2(y, x):
-    # At (0, 0) the value depends on the signs of zeros, which CasADi folds away.
-    if y == 0 and x == 0:
-        raise ValueError("atan2(0, 0)")
+    # On its branch cut (y = +-0, x <= 0) the value depends on the sign of a
+    # zero, which CasADi's algebra does not keep (-(0.0) folds to 0.0): no
+    # reference value there.
+    if y == 0 and x <= 0:
+        raise ValueError("atan2 on its branch cut")
     return math.atan2(y, x)
 
 
@@ -80,7 +82,9 @@ def _extend(children):
 _TREES = st.recursive(_leaf(), _extend, max_leaves=12)
 
 
-@settings(max_examples=150, deadline=2000, suppress_health_check=[HealthCheck.too_slow])
+# derandomize: the same examples on every run, so CI cannot differ from a developer's run.
+@settings(max_examples=150, deadline=2000, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow])
 @given(tree=_TREES, t=st.floats(min_value=0.0, max_value=10.0))
 def test_expression_parser_agrees_with_reference_evaluation(tree, t):
     text, evaluate = tree
@@ -102,7 +106,8 @@ _TOKENS = ["t", "pi", "1", "9", "2.5", "e", "+", "-", "*", "/", "**", "(", ")", 
            "}", "ｔ", "\n", "\\", "#", "<", "==", "*"]
 
 
-@settings(max_examples=300, deadline=2000, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=300, deadline=2000, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow])
 @given(words=st.lists(st.sampled_from(_TOKENS), max_size=40))
 def test_expression_parser_never_executes_and_always_answers(words):
     text = "".join(words)
