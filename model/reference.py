@@ -16,7 +16,8 @@ from .expression import parse
 from .parameters import ConfigError
 
 __all__ = ["from_position", "line", "eight", "from_expressions", "build", "build_named", "LINE",
-           "EIGHT", "derivatives", "check_finite", "OUTPUTS", "GRID_POINTS"]
+           "EIGHT", "derivatives", "check_finite", "OUTPUTS", "GRID_POINTS", "heading_turns",
+           "continuous_heading"]
 
 #: Spec section 6: straight line x_r = 1, y_r = 0.25 t.
 LINE = {"x0": 1.0, "speed": 0.25, "heading": math.pi / 2}
@@ -137,3 +138,18 @@ def build_named(trajectory: str, x_text: str = "", y_text: str = "") -> ca.Funct
         return eight()
     return from_expressions(x_text, y_text)
 
+
+def heading_turns(steps: np.ndarray) -> np.ndarray:
+    """The whole turn that undoes each branch change of theta_r between samples [rad].
+
+    The reference gives theta_r = atan2(y_r', x_r') in (-pi, pi] (the law
+    needs only its sine and cosine); a step of more than pi between samples
+    is a branch change: -2 pi for a jump up, +2 pi for a jump down, else 0.
+    sim/c/run.c applies the same rule, so every simulator writes the same bits.
+    """
+    return np.where(steps > np.pi, -2 * np.pi, np.where(steps < -np.pi, 2 * np.pi, 0.0))
+
+
+def continuous_heading(raw: np.ndarray) -> np.ndarray:
+    """theta_r made continuous over a whole run, as the CSV columns state [rad]."""
+    return raw + np.concatenate([[0.0], np.cumsum(heading_turns(np.diff(raw)))])

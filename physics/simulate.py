@@ -312,7 +312,7 @@ def _table(config, shape, times, references, positions, velocities, outputs):
                "v": forward, "w": turn}
     for index, name in enumerate(names.REFERENCE[0:5]):
         columns[name] = references[:, index]
-    columns["theta_r"] = _continuous(references[:, 2])
+    columns["theta_r"] = reference.continuous_heading(references[:, 2])
     for name in _FROM_CONTROLLER:
         columns[name] = outputs[:, SAMPLE_FIELDS.index(name)]
     slip = _slip(shape, positions, velocities)
@@ -361,8 +361,3 @@ def _truth(config, columns, references, outputs) -> np.ndarray:
     return np.column_stack([parts[name] for name in names.TRUTH])
 
 
-def _continuous(raw: np.ndarray) -> np.ndarray:
-    """theta_r continuous as the other simulators write it (a jump > pi is a turn)."""
-    steps = np.diff(raw)
-    turns = np.where(steps > np.pi, -2 * np.pi, np.where(steps < -np.pi, 2 * np.pi, 0.0))
-    return raw + np.concatenate([[0.0], np.cumsum(turns)])

@@ -30,7 +30,7 @@ from wmr_asmc.model.parameters import Config, ConfigError
 
 from . import compiled
 
-__all__ = ["Run", "simulate", "rollout", "chunks", "period_function", "continuous_heading", "CHUNK"]
+__all__ = ["Run", "simulate", "rollout", "chunks", "period_function", "CHUNK"]
 
 #: Samples per evaluation; progress is reported between chunks.
 CHUNK = 10000
@@ -58,19 +58,6 @@ class Run:
         if self.truth is not None:
             table.update({f"truth_{name}": self.truth[:, i] for i, name in enumerate(names.TRUTH)})
         return table
-
-
-def continuous_heading(raw: np.ndarray) -> np.ndarray:
-    """theta_r continuous, as docs/configuration.md states for the CSV [rad].
-
-    The reference gives atan2(y_r', x_r') in (-pi, pi] (the control law only
-    needs its sine and cosine); a jump of more than pi between samples is a
-    branch change, undone by a whole turn.  sim/c/run.c does the same sums in
-    the same order, so both simulators write the same bits.
-    """
-    steps = np.diff(raw)
-    turns = np.where(steps > np.pi, -2 * np.pi, np.where(steps < -np.pi, 2 * np.pi, 0.0))
-    return raw + np.concatenate([[0.0], np.cumsum(turns)])
 
 
 @functools.lru_cache(maxsize=4)
@@ -130,7 +117,7 @@ def chunks(config: Config, noise: np.ndarray | None = None,
     Yields ``(rows, truth, (plant_state, controller_state))`` per chunk of at
     most ``chunk`` samples, the state being the one at the chunk's last row;
     the rows are exactly those of :func:`rollout` (theta_r continuous across
-    chunks, the same bits as :func:`continuous_heading` on the whole run).
+    chunks, the same bits as :func:`wmr_asmc.model.reference.continuous_heading` on the whole run).
     """
     kind = config.scenario.controller
     period = config.sample_period
@@ -171,15 +158,14 @@ def chunks(config: Config, noise: np.ndarray | None = None,
 
 
 class _Unwrap:
-    """:func:`continuous_heading` over consecutive chunks, the same bits as on the whole."""
+    """:func:`wmr_asmc.model.reference.continuous_heading` over consecutive chunks, the same bits as on the whole."""
 
     def __init__(self):
         self.last, self.turns = None, 0.0
 
     def __call__(self, raw: np.ndarray) -> np.ndarray:
         joined = raw if self.last is None else np.concatenate([[self.last], raw])
-        steps = np.diff(joined)
-        jumps = np.where(steps > np.pi, -2 * np.pi, np.where(steps < -np.pi, 2 * np.pi, 0.0))
+        jumps = reference.heading_turns(np.diff(joined))
         if self.last is None:
             jumps = np.concatenate([[0.0], jumps])
         # Sequential sums continued from the previous chunk (cumsum adds in order).

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import json
-import math
 from typing import Callable
 
 import numpy as np
 
 from wmr_asmc.model.parameters import Config
 from wmr_asmc.sim.simulate import simulate
+from wmr_asmc.util.files import strict
 
 from . import claims, sampled_data
 
@@ -50,21 +50,8 @@ def run_check(config: Config, settings: claims.Settings | None = None,
     return results
 
 
-def _clean(value):
-    """JSON-safe: non-finite numbers become null, numpy scalars plain floats."""
-    if isinstance(value, dict):
-        return {str(k): _clean(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_clean(v) for v in value]
-    if isinstance(value, (np.floating, np.integer)):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def to_json(results: list[dict]) -> str:
-    return json.dumps(_clean(results), indent=2, allow_nan=False)
+    return json.dumps(strict(results), indent=2, allow_nan=False)
 
 
 #: The coordinates that explain each claim's worst point (the JSON has all).
