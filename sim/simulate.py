@@ -117,7 +117,8 @@ def chunks(config: Config, noise: np.ndarray | None = None,
     Yields ``(rows, truth, (plant_state, controller_state))`` per chunk of at
     most ``chunk`` samples, the state being the one at the chunk's last row;
     the rows are exactly those of :func:`rollout` (theta_r continuous across
-    chunks, the same bits as :func:`wmr_asmc.model.reference.continuous_heading` on the whole run).
+    chunks, the same bits as :func:`wmr_asmc.model.reference.continuous_heading`
+    on the whole run).
     """
     kind = config.scenario.controller
     period = config.sample_period
@@ -158,7 +159,8 @@ def chunks(config: Config, noise: np.ndarray | None = None,
 
 
 class _Unwrap:
-    """:func:`wmr_asmc.model.reference.continuous_heading` over consecutive chunks, the same bits as on the whole."""
+    """:func:`wmr_asmc.model.reference.continuous_heading` over consecutive chunks,
+    the same bits as on the whole run."""
 
     def __init__(self):
         self.last, self.turns = None, 0.0
