@@ -27,7 +27,7 @@ extern "C" {
  * Recompute it from a generated tree with
  *   python -c "from wmr_asmc.codegen import model_hash, tree; print(model_hash.model_hash_of_tree(tree.GENERATED))"
  */
-#define WMR_ASMC_MODEL_HASH "78a8b5d01bc592503271de999d554d9e0381bf690a53481a525e302c7f3f1cc1"
+#define WMR_ASMC_MODEL_HASH "73e7b976e13e01efd642613c00b5182a9c8dd79f9aab53cfe210cb25ec8e0864"
 
 #ifdef __cplusplus
 } /* extern "C" */

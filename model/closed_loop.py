@@ -66,7 +66,7 @@ from __future__ import annotations
 
 import casadi as ca
 
-from . import functions, kinds, names
+from . import functions, kinds, names, tracking
 from .symbols import unpack, vector
 
 __all__ = ["period", "period_parts", "period_sample", "period_hold_step",
@@ -337,10 +337,9 @@ def _finite(value):
 
 
 def _wrapped_error(truth):
-    """True x_e, y_e and theta_e wrapped to (-pi, pi] by atan2."""
+    """True x_e, y_e and theta_e wrapped to (-pi, pi] (as the law's output)."""
     entry = unpack(truth, names.TRUTH)
-    return ca.vertcat(entry["x_e"], entry["y_e"],
-                      ca.atan2(ca.sin(entry["theta_e"]), ca.cos(entry["theta_e"])))
+    return ca.vertcat(entry["x_e"], entry["y_e"], tracking.wrap_angle(entry["theta_e"]))
 
 
 def metrics_update() -> ca.Function:

@@ -11,8 +11,14 @@ __all__ = ["tracking_error", "error_dynamics", "error_dynamics_closed_form", "wr
 
 
 def wrap_angle(angle):
-    """Angle wrapped to (-pi, pi]."""
-    return ca.atan2(ca.sin(angle), ca.cos(angle))
+    """Angle wrapped to (-pi, pi]: angle + 2 pi floor((pi - angle) / (2 pi)) [rad].
+
+    An angle already in (-pi, pi] comes back as itself (the floor is 0), and
+    the generated step pays one multiplication and one floor, where the
+    atan2(sin, cos) round trip cost three library calls and moved the last
+    bits.  Within an ulp of -pi the rounding of the quotient decides the side.
+    """
+    return angle + 2 * ca.pi * ca.floor((ca.pi - angle) * (1 / (2 * ca.pi)))
 
 
 def tracking_error(pose: ca.SX, reference_pose: ca.SX) -> ca.SX:

@@ -5,7 +5,13 @@ and record.sh say how); here the same commands run on the generated period
 and metrics Functions.  What must hold, and why where it is not the bits:
 
 * simulate CSVs (line, eight, payload, both controllers): bit-identical
-  (sha256 of the file);
+  (sha256 of the file) once theta_e is wrapped as it was then: the law now
+  wraps the measured theta_r - theta by theta_e + 2 pi floor((pi - theta_e)
+  / (2 pi)), where it took atan2(sin, cos).  The test takes theta_r from the
+  model's reference Function (the value the law saw, before the CSV made it
+  continuous) and theta from the CSV, and applies atan2(sin, cos) with the
+  same libm (Python's math); the two wraps differ by a few ulps of the
+  whole turns removed (checked too);
 * runs whose voltage limit clips (eight-realistic, the realistic 40-run
   sweep): every recorded number within 1e-12 (mixed relative/absolute; the
   runs differ by about one ulp).  A clipped wheel's torque is now the forward
@@ -31,13 +37,15 @@ import contextlib
 import hashlib
 import io
 import json
+import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from wmr_asmc.cli import main
 from wmr_asmc.model import config as configuration
-from wmr_asmc.model import names
+from wmr_asmc.model import names, reference
 from wmr_asmc.sim import metrics, paper_table
 from wmr_asmc.sim.simulate import simulate
 from wmr_asmc.util import files
@@ -68,18 +76,35 @@ def _numbers_close(line: str, recorded: str) -> bool:
     return True
 
 
+def _wrapped_as_recorded(config, data: np.ndarray) -> np.ndarray:
+    """``data`` with its theta_e column wrapped by atan2(sin, cos), as recorded."""
+    columns = {name: names.CSV_COLUMNS.index(name) for name in ("t", "theta", "theta_e")}
+    trajectory = reference.build_named(config.scenario.trajectory).map(len(data))
+    raw = np.asarray(trajectory(data[:, columns["t"]].reshape(1, -1)))[2]
+    unwrapped = raw - data[:, columns["theta"]]
+    recorded = np.array([math.atan2(math.sin(v), math.cos(v)) for v in unwrapped])
+    wrapped = data[:, columns["theta_e"]]
+    assert np.all((wrapped > -math.pi) & (wrapped <= math.pi))
+    turns = np.abs(np.round((unwrapped - wrapped) / (2 * math.pi)))
+    assert np.all(np.abs(recorded - wrapped) <= 4 * np.spacing(2 * math.pi * np.maximum(turns, 1)))
+    copy = data.copy()
+    copy[:, columns["theta_e"]] = recorded
+    return copy
+
+
 @pytest.mark.parametrize("case", sorted(SIMULATED))
 def test_same_numbers_simulate_csv_and_metrics(case, tmp_path):
     scenario, controller = case.split("/")
     recorded = SIMULATED[case]
-    run = simulate(configuration.scenario(scenario, controller))
+    config = configuration.scenario(scenario, controller)
+    run = simulate(config)
     path = tmp_path / "run.csv"
-    files.write_csv(path, names.CSV_COLUMNS, run.data)
+    files.write_csv(path, names.CSV_COLUMNS, _wrapped_as_recorded(config, run.data))
     raw = path.read_bytes()
     lines = raw.decode().splitlines()
     assert lines[0].split(",") == recorded["columns"]
     assert len(lines) - 1 == recorded["rows"]
-    clipped = configuration.scenario(scenario, controller).motor.voltage_limit > 0
+    clipped = config.motor.voltage_limit > 0
     for index, text in recorded["sampled_rows"].items():
         if clipped:
             assert _numbers_close(lines[1 + int(index)], text), f"{case}: row {index}"

@@ -40,7 +40,7 @@ int wmr_smc_period_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int
 #define wmr_smc_period_SZ_ARG 20
 #define wmr_smc_period_SZ_RES 9
 #define wmr_smc_period_SZ_IW 0
-#define wmr_smc_period_SZ_W 130
+#define wmr_smc_period_SZ_W 128
 /* Largest plant step count per sample the period accepts. */
 #define wmr_smc_period_MAX_STEPS 1048575
 void wmr_smc_period_casadi_version(int* major, int* minor, int* patch);
