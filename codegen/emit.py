@@ -16,7 +16,8 @@ CasADi writes the C; this module only
   definition has a prototype (``-Wmissing-prototypes``);
 * for the float build, rewrites the double math calls and literals CasADi
   still emits (``sin``, ``2.``) into their float forms (``sinf``, ``2.f``),
-  so no double arithmetic is left.  A math function this module does not
+  or the build's own (``wmr_sinf``, codegen/float_math.py), so no double
+  arithmetic is left.  A math function this module does not
   know stops the generation instead of slipping a double call through.
 """
 
@@ -34,7 +35,8 @@ from .model_hash import FUNCTION_SOURCE
 
 __all__ = ["PRECISIONS", "FLOAT_MATH", "function_banner", "compress", "function_sources",
            "to_float", "mark_parameters_used", "inline_min_max",
-           "use_arguments_directly", "include_own_header", "internal_helpers"]
+           "use_arguments_directly", "include_own_header", "include_own_math",
+           "internal_helpers"]
 
 #: C99 <math.h> double function -> its float counterpart.
 FLOAT_MATH = {name: name + "f" for name in (
@@ -94,8 +96,11 @@ def mark_parameters_used(source: str) -> str:
     return "\n".join(result)
 
 
-def to_float(source: str, origin: str) -> str:
+def to_float(source: str, origin: str, own: dict[str, str] | None = None) -> str:
     """Float math all the way: ``sin`` -> ``sinf``, ``2.`` -> ``2.f``.
+
+    ``own`` maps a C99 function to the build's own float one instead
+    (``sin`` -> ``wmr_sinf``, :attr:`Precision.own_math`).
 
     Raises
     ------
@@ -111,7 +116,8 @@ def to_float(source: str, origin: str) -> str:
         if call in declared or call.startswith(("casadi_", "CASADI_")) or call.startswith("wmr_"):
             continue
         raise ValueError(f"{origin}: call to {call}() has no float form in codegen.emit.FLOAT_MATH")
-    source = _CALL.sub(lambda m: FLOAT_MATH[m.group(1)] + "(" if m.group(1) in FLOAT_MATH
+    calls = {**FLOAT_MATH, **(own or {})}
+    source = _CALL.sub(lambda m: calls[m.group(1)] + "(" if m.group(1) in calls
                        else m.group(0), source)
     return _FLOAT_LITERAL.sub(lambda m: m.group(1) + "f", source)
 
@@ -165,6 +171,7 @@ def use_arguments_directly(source: str) -> str:
 
 
 _VISIBILITY = "/* Symbol visibility in DLLs */"
+_MATH_INCLUDE = "#include <math.h>"
 # A helper's definition or declaration at file level: a type, then casadi_<name>(.
 _HELPER = re.compile(r"^((?:const )?(?:casadi_real|casadi_int|int|void)\s*\**\s*casadi_\w+\()",
                      re.M)
@@ -176,6 +183,18 @@ def include_own_header(source: str, name: str) -> str:
         raise ValueError(f"codegen.emit: {name}.c: CasADi layout changed (no single "
                          f"{_VISIBILITY!r} line to include the header before)")
     return source.replace(_VISIBILITY, render("own_header.c.j2", name=name) + _VISIBILITY)
+
+
+def include_own_math(source: str, precision: Precision, origin: str) -> str:
+    """Include :attr:`Precision.own_math_header` after ``<math.h>`` where one of
+    the build's own math functions is called."""
+    if not any(re.search(rf"\b{own}\(", source) for own in precision.own_math.values()):
+        return source
+    if source.count(_MATH_INCLUDE) != 1:
+        raise ValueError(f"codegen.emit: {origin}: CasADi layout changed (no single "
+                         f"{_MATH_INCLUDE!r} line to include {precision.own_math_header} after)")
+    return source.replace(_MATH_INCLUDE,
+                          f'{_MATH_INCLUDE}\n#include "{precision.own_math_header}"')
 
 
 def internal_helpers(source: str) -> str:
@@ -193,7 +212,8 @@ def function_sources(function: ca.Function, precision: Precision) -> dict[str, s
     source = use_arguments_directly(inline_min_max(mark_parameters_used(source)))
     source = include_own_header(internal_helpers(source), name)
     if precision.math_suffix:
-        source = to_float(source, f"{name}.c")
+        source = include_own_math(to_float(source, f"{name}.c", precision.own_math), precision,
+                                  f"{name}.c")
         header = to_float(header, f"{name}.h")
     return {
         f"{name}.c": function_banner(function, precision, "CasADi C of the Function (entry "

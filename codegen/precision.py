@@ -2,14 +2,15 @@
 
 Every place that writes C for one precision reads a :class:`Precision`
 instead of testing ``real == "float"``: the C type, how a literal and a math
-call are spelt, the unsigned type holding a value's IEEE 754 bit pattern,
-and the compiler flags that keep the build honest.
+call are spelt (and which calls are the build's own), the unsigned type
+holding a value's IEEE 754 bit pattern, and the compiler flags that keep the
+build honest.
 """
 
 from __future__ import annotations
 
 import struct
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 __all__ = ["Precision", "PRECISIONS", "DOUBLE", "FLOAT"]
 
@@ -38,6 +39,11 @@ class Precision:
     ieee_test: str
     #: Extra warnings of every build of this precision (float: no silent double).
     strict_flags: tuple[str, ...]
+    #: C99 math function -> the build's own, inline in :attr:`own_math_header`
+    #: (float: sin, cos and floor, codegen/float_math.py); the others are libm's.
+    own_math: dict[str, str] = field(default_factory=dict, hash=False)
+    #: The generated header that defines :attr:`own_math` ("" if none).
+    own_math_header: str = ""
 
     def literal(self, value: float) -> str:
         """``value`` as a C literal of this type (``1.0``, ``1.0f``, ``1e-06f``)."""
@@ -87,7 +93,9 @@ DOUBLE = Precision(name="double", c_type="double", literal_suffix="", math_suffi
 FLOAT = Precision(name="float", c_type="float", literal_suffix="f", math_suffix="f",
                   bits_type="uint32_t", bits_width=32, struct_format="<f",
                   bits_struct_format="<I", ieee_test="FLT_MANT_DIG == 24 && FLT_MAX_EXP == 128",
-                  strict_flags=("-Wdouble-promotion",))
+                  strict_flags=("-Wdouble-promotion",),
+                  own_math={"sin": "wmr_sinf", "cos": "wmr_cosf", "floor": "wmr_floorf"},
+                  own_math_header="wmr_float_math.h")
 
 #: Every build, by directory name, double first.
 PRECISIONS = {precision.name: precision for precision in (DOUBLE, FLOAT)}

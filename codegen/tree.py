@@ -16,6 +16,7 @@ Layout (documented in generated/README.md, which is generated too)::
         wmr_<kind>_controller.c/.h   typed API of each controller kind of model/kinds.py
         wmr_kinds.c/.h        the kinds table: each kind's period, step, metrics and
                               typed API by row (codegen/kinds.py)
+      float/wmr_float_math.h  the float build's own sin and cos (codegen/float_math.py)
 
 The comparison follows SymForce's ``compare_or_update_directory``: the file
 lists and every file's bytes must match, and a difference is printed as a
@@ -32,7 +33,7 @@ from pathlib import Path
 
 from wmr_asmc.model import catalog, config, kinds
 
-from . import api, dimensions, emit, model_hash, period, render, vectors
+from . import api, dimensions, emit, float_math, model_hash, period, render, vectors
 from . import kinds as kinds_table
 from .precision import PRECISIONS
 
@@ -52,7 +53,8 @@ def build_tree() -> dict[str, bytes]:
         "what generated/ holds and how to rebuild it", ["template codegen/templates/README.md.j2"],
         style="markdown") + render.render(
         "README.md.j2", command=UPDATE_COMMAND, functions=list(built),
-        controllers=kinds.NAMES, presets=list(config.PRESETS))
+        controllers=kinds.NAMES, presets=list(config.PRESETS),
+        float_math_limit=f"{float_math.FAST_LIMIT:g}")
     files["wmr_dimensions.h"] = dimensions.banner_text() + dimensions.dimensions_header()
     files["wmr_test_vectors.h"] = render.banner(
         "golden vectors (inputs, CasADi-evaluated outputs) of every Function",
@@ -70,6 +72,8 @@ def build_tree() -> dict[str, bytes]:
         for kind in kinds.NAMES:
             typed.update(api.controller_files(kind, precision))
         typed.update(kinds_table.kinds_files(precision))
+        if precision.own_math_header:
+            typed[precision.own_math_header] = float_math.header(precision)
         for name, text in typed.items():
             files[f"{precision.name}/{name}"] = text
     bodies = {path: model_hash.strip_banner(text) for path, text in files.items()

@@ -27,7 +27,7 @@ extern "C" {
  * Recompute it from a generated tree with
  *   python -c "from wmr_asmc.codegen import model_hash, tree; print(model_hash.model_hash_of_tree(tree.GENERATED))"
  */
-#define WMR_ASMC_MODEL_HASH "73e7b976e13e01efd642613c00b5182a9c8dd79f9aab53cfe210cb25ec8e0864"
+#define WMR_ASMC_MODEL_HASH "d8ebb7c78b01b31c71af4e88de37135caf7144accb5334e035f795fbefc7e9a1"
 
 #ifdef __cplusplus
 } /* extern "C" */

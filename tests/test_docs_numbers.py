@@ -34,11 +34,12 @@ PAGES = [ROOT / "README.md",
 #: and reference sample counts (20,000 rows, 20,001 points, 60,001 replay
 #: samples, 40,000 stability samples), input limits (1e10 plant steps,
 #: 10,000,000 check samples), solver and replay tolerances
-#: (1e-12, 1e-9, 1e-6, 1e-5, 1e-4, 4e-3), the 95 % confidence level, the
+#: (1e-12, 1e-9, 1e-6, 1e-5, 1e-4, 4e-3), the float sine and cosine's error
+#: bound (1e-7, codegen/float_math.py), the 95 % confidence level, the
 #: speed and MCU goals (1,200 and 1,500 cycles, 1.05x and 1.1x the
 #: hand-written step).  None of them is measured.
 CONSTANTS = {0.25, 0.5, 0.75, 1.5, 2.5, 0.02, 0.01, 0.05, 0.1, 0.2, 0.3, 0.03, 0.15,
-             20000, 20001, 60001, 40000, 1e10, 1e7, 1e-12, 1e-9, 1.05, 95, 1e-6, 1e-5, 1e-4, 4e-3, 1200, 1500, 1.1}
+             20000, 20001, 60001, 40000, 1e10, 1e7, 1e-12, 1e-9, 1.05, 95, 1e-6, 1e-5, 1e-4, 4e-3, 1e-7, 1200, 1500, 1.1}
 _SKIP = re.compile(r"```.*?```|`[^`\n]*`|<!-- ([\w-]+):start -->.*?<!-- \1:end -->|"
                    r"<!-- r:.*?<!-- /r -->|<!--.*?-->|\]\([^)]*\)", re.S)
 _FIGURE = re.compile(

@@ -26,6 +26,7 @@ extern "C" {
 #endif
 
 #include <math.h>
+#include "wmr_float_math.h"
 
 #ifndef casadi_real
 #define casadi_real float
@@ -130,7 +131,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a002=6.f;
   a002=(a001/a002);
   a003=arg[0][2];
-  a004=cosf(a003);
+  a004=wmr_cosf(a003);
   a005=arg[0][3];
   a006=(a004*a005);
   a007=2.f;
@@ -138,7 +139,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a009=arg[0][4];
   a010=(a008*a009);
   a010=(a003+a010);
-  a011=cosf(a010);
+  a011=wmr_cosf(a010);
   a012=arg[8][7];
   a013=arg[8][5];
   a013=(a012*a013);
@@ -158,11 +159,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a019=(a019/a007);
   a021=arg[2][2];
   a021=(a021-a003);
-  a022=cosf(a021);
+  a022=wmr_cosf(a021);
   a023=arg[2][5];
   a024=(a022*a023);
   a025=arg[2][3];
-  a021=sinf(a021);
+  a021=wmr_sinf(a021);
   a026=arg[2][4];
   a027=(a026-a009);
   a028=(a021*a027);
@@ -173,7 +174,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a030=arg[0][1];
   a029=(a029-a030);
   a031=(a004*a029);
-  a032=sinf(a003);
+  a032=wmr_sinf(a003);
   a033=arg[2][0];
   a033=(a033-a000);
   a034=(a032*a033);
@@ -305,7 +306,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a055=arg[8][8];
   a007=arg[8][9];
   a043=(a007*a052);
-  a057=sinf(a043);
+  a057=wmr_sinf(a043);
   a057=(a055*a057);
   a056=(a056+a057);
   a057=(a008*a056);
@@ -320,21 +321,21 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a047=(a053*a047);
   a053=(a053*a018);
   a047=(a047-a053);
-  a043=cosf(a043);
+  a043=wmr_cosf(a043);
   a043=(a055*a043);
   a047=(a047+a043);
   a043=(a008*a047);
   a043=(a009+a043);
   a053=(a008*a043);
   a053=(a003+a053);
-  a018=cosf(a053);
+  a018=wmr_cosf(a053);
   a061=arg[3][2];
   a062=(a061-a010);
-  a063=cosf(a062);
+  a063=wmr_cosf(a062);
   a064=arg[3][5];
   a065=(a063*a064);
   a066=arg[3][3];
-  a062=sinf(a062);
+  a062=wmr_sinf(a062);
   a067=arg[3][4];
   a068=(a067-a043);
   a069=(a062*a068);
@@ -346,7 +347,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a070=(a030+a070);
   a070=(a069-a070);
   a071=(a011*a070);
-  a010=sinf(a010);
+  a010=wmr_sinf(a010);
   a072=arg[3][0];
   a006=(a008*a006);
   a006=(a000+a006);
@@ -553,7 +554,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a101=(a099/a104);
   a105=(a105+a101);
   a102=(a007*a102);
-  a101=sinf(a102);
+  a101=wmr_sinf(a102);
   a101=(a055*a101);
   a105=(a105+a101);
   a089=(a008*a105);
@@ -567,18 +568,18 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a100=(a103*a100);
   a099=(a103*a099);
   a100=(a100-a099);
-  a102=cosf(a102);
+  a102=wmr_cosf(a102);
   a102=(a055*a102);
   a100=(a100+a102);
   a099=(a008*a100);
   a099=(a009+a099);
   a107=(a001*a099);
   a107=(a003+a107);
-  a108=cosf(a107);
+  a108=wmr_cosf(a107);
   a061=(a061-a053);
-  a109=cosf(a061);
+  a109=wmr_cosf(a061);
   a064=(a109*a064);
-  a061=sinf(a061);
+  a061=wmr_sinf(a061);
   a110=(a067-a099);
   a111=(a061*a110);
   a111=(a066*a111);
@@ -588,7 +589,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a057=(a030+a057);
   a069=(a069-a057);
   a057=(a018*a069);
-  a053=sinf(a053);
+  a053=wmr_sinf(a053);
   a058=(a008*a058);
   a058=(a000+a058);
   a072=(a072-a058);
@@ -776,7 +777,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a053=(a053*a089);
   a089=(2.f*a053);
   a032=(a032+a089);
-  a089=sinf(a107);
+  a089=wmr_sinf(a107);
   a010=(a089*a101);
   a032=(a032+a010);
   a032=(a002*a032);
@@ -802,11 +803,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a056=(a056+a109);
   a109=arg[4][2];
   a109=(a109-a107);
-  a107=cosf(a109);
+  a107=wmr_cosf(a109);
   a105=arg[4][5];
   a003=(a107*a105);
   a043=arg[4][3];
-  a109=sinf(a109);
+  a109=wmr_sinf(a109);
   a103=arg[4][4];
   a097=(a103-a102);
   a099=(a109*a097);
@@ -1004,7 +1005,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a049=(a013/a049);
   a051=(a051+a049);
   a007=(a007*a052);
-  a052=sinf(a007);
+  a052=wmr_sinf(a007);
   a052=(a055*a052);
   a051=(a051+a052);
   a056=(a056+a051);
@@ -1021,7 +1022,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a039=(a012*a039);
   a012=(a012*a013);
   a039=(a039-a012);
-  a007=cosf(a007);
+  a007=wmr_cosf(a007);
   a055=(a055*a007);
   a039=(a039+a055);
   a047=(a047+a039);

@@ -26,6 +26,7 @@ extern "C" {
 #endif
 
 #include <math.h>
+#include "wmr_float_math.h"
 
 #ifndef casadi_real
 #define casadi_real float
@@ -136,7 +137,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a002=6.f;
   a002=(a001/a002);
   a003=arg[0][2];
-  a004=cosf(a003);
+  a004=wmr_cosf(a003);
   a005=arg[0][3];
   a006=(a004*a005);
   a007=2.f;
@@ -144,7 +145,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a009=arg[0][4];
   a010=(a008*a009);
   a010=(a003+a010);
-  a011=cosf(a010);
+  a011=wmr_cosf(a010);
   a012=arg[8][7];
   a013=arg[8][5];
   a013=(a012*a013);
@@ -164,11 +165,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a023=(a021/a007);
   a024=arg[2][2];
   a025=(a024-a003);
-  a026=cosf(a025);
+  a026=wmr_cosf(a025);
   a027=arg[2][5];
   a028=(a026*a027);
   a029=arg[2][3];
-  a030=sinf(a025);
+  a030=wmr_sinf(a025);
   a031=arg[2][4];
   a032=(a031-a009);
   a033=(a030*a032);
@@ -179,7 +180,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a035=arg[0][1];
   a036=(a034-a035);
   a037=(a004*a036);
-  a038=sinf(a003);
+  a038=wmr_sinf(a003);
   a039=arg[2][0];
   a040=(a039-a000);
   a041=(a038*a040);
@@ -311,7 +312,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a071=arg[8][8];
   a075=arg[8][9];
   a076=(a075*a068);
-  a077=sinf(a076);
+  a077=wmr_sinf(a076);
   a077=(a071*a077);
   a072=(a072+a077);
   a077=(a008*a072);
@@ -326,21 +327,21 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a064=(a069*a064);
   a069=(a069*a007);
   a064=(a064-a069);
-  a076=cosf(a076);
+  a076=wmr_cosf(a076);
   a076=(a071*a076);
   a064=(a064+a076);
   a076=(a008*a064);
   a076=(a009+a076);
   a069=(a008*a076);
   a069=(a003+a069);
-  a007=cosf(a069);
+  a007=wmr_cosf(a069);
   a081=arg[3][2];
   a082=(a081-a010);
-  a083=cosf(a082);
+  a083=wmr_cosf(a082);
   a084=arg[3][5];
   a085=(a083*a084);
   a086=arg[3][3];
-  a082=sinf(a082);
+  a082=wmr_sinf(a082);
   a087=arg[3][4];
   a088=(a087-a076);
   a089=(a082*a088);
@@ -352,7 +353,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a090=(a035+a090);
   a090=(a089-a090);
   a091=(a011*a090);
-  a010=sinf(a010);
+  a010=wmr_sinf(a010);
   a092=arg[3][0];
   a006=(a008*a006);
   a006=(a000+a006);
@@ -559,7 +560,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a128=(a126/a131);
   a132=(a132+a128);
   a129=(a075*a129);
-  a128=sinf(a129);
+  a128=wmr_sinf(a129);
   a128=(a071*a128);
   a132=(a132+a128);
   a114=(a008*a132);
@@ -573,18 +574,18 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a127=(a130*a127);
   a126=(a130*a126);
   a127=(a127-a126);
-  a129=cosf(a129);
+  a129=wmr_cosf(a129);
   a129=(a071*a129);
   a127=(a127+a129);
   a126=(a008*a127);
   a126=(a009+a126);
   a134=(a001*a126);
   a134=(a003+a134);
-  a135=cosf(a134);
+  a135=wmr_cosf(a134);
   a081=(a081-a069);
-  a136=cosf(a081);
+  a136=wmr_cosf(a081);
   a084=(a136*a084);
-  a081=sinf(a081);
+  a081=wmr_sinf(a081);
   a137=(a087-a126);
   a138=(a081*a137);
   a138=(a086*a138);
@@ -594,7 +595,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a077=(a035+a077);
   a089=(a089-a077);
   a077=(a007*a089);
-  a069=sinf(a069);
+  a069=wmr_sinf(a069);
   a078=(a008*a078);
   a078=(a000+a078);
   a092=(a092-a078);
@@ -782,7 +783,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a069=(a069*a114);
   a114=(2.f*a069);
   a038=(a038+a114);
-  a114=sinf(a134);
+  a114=wmr_sinf(a134);
   a010=(a114*a128);
   a038=(a038+a010);
   a038=(a002*a038);
@@ -808,11 +809,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a132=(a132+a136);
   a136=arg[4][2];
   a136=(a136-a134);
-  a134=cosf(a136);
+  a134=wmr_cosf(a136);
   a076=arg[4][5];
   a130=(a134*a076);
   a124=arg[4][3];
-  a136=sinf(a136);
+  a136=wmr_sinf(a136);
   a126=arg[4][4];
   a038=(a126-a129);
   a010=(a136*a038);
@@ -1010,7 +1011,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a066=(a013/a066);
   a070=(a070+a066);
   a075=(a075*a001);
-  a001=sinf(a075);
+  a001=wmr_sinf(a075);
   a001=(a071*a001);
   a070=(a070+a001);
   a132=(a132+a070);
@@ -1027,7 +1028,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a117=(a012*a117);
   a012=(a012*a013);
   a117=(a117-a012);
-  a075=cosf(a075);
+  a075=wmr_cosf(a075);
   a071=(a071*a075);
   a117=(a117+a071);
   a127=(a127+a117);
@@ -1167,7 +1168,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a024=3.1415926535897931e+00f;
   a024=(a024-a025);
   a029=(a029*a024);
-  a029=floorf(a029);
+  a029=wmr_floorf(a029);
   a031=(a031*a029);
   a031=(a025+a031);
   res[2][13]=a031;

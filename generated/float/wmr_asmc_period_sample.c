@@ -26,6 +26,7 @@ extern "C" {
 #endif
 
 #include <math.h>
+#include "wmr_float_math.h"
 
 #ifndef casadi_real
 #define casadi_real float
@@ -133,7 +134,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a02=6.f;
   a02=(a01/a02);
   a03=arg[0][2];
-  a04=cosf(a03);
+  a04=wmr_cosf(a03);
   a05=arg[0][3];
   a06=(a04*a05);
   a07=2.f;
@@ -141,7 +142,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a09=arg[0][4];
   a10=(a08*a09);
   a10=(a03+a10);
-  a11=cosf(a10);
+  a11=wmr_cosf(a10);
   a12=arg[7][7];
   a13=arg[7][5];
   a13=(a12*a13);
@@ -163,11 +164,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a25=arg[2][2];
   a25=(a03+a25);
   a26=(a24-a25);
-  a27=cosf(a26);
+  a27=wmr_cosf(a26);
   a28=arg[3][5];
   a29=(a27*a28);
   a30=arg[3][3];
-  a31=sinf(a26);
+  a31=wmr_sinf(a26);
   a32=arg[3][4];
   a33=arg[2][4];
   a33=(a09+a33);
@@ -176,14 +177,14 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a35=(a30*a35);
   a29=(a29-a35);
   a35=arg[6][9];
-  a36=cosf(a25);
+  a36=wmr_cosf(a25);
   a37=arg[3][1];
   a38=arg[0][1];
   a39=arg[2][1];
   a39=(a38+a39);
   a39=(a37-a39);
   a40=(a36*a39);
-  a25=sinf(a25);
+  a25=wmr_sinf(a25);
   a41=arg[3][0];
   a42=arg[2][0];
   a42=(a00+a42);
@@ -319,7 +320,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a64=arg[7][8];
   a55=arg[7][9];
   a50=(a55*a61);
-  a66=sinf(a50);
+  a66=wmr_sinf(a50);
   a66=(a64*a66);
   a65=(a65+a66);
   a66=(a08*a65);
@@ -334,14 +335,14 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a57=(a62*a57);
   a62=(a62*a07);
   a57=(a57-a62);
-  a50=cosf(a50);
+  a50=wmr_cosf(a50);
   a50=(a64*a50);
   a57=(a57+a50);
   a50=(a08*a57);
   a50=(a09+a50);
   a62=(a08*a50);
   a62=(a03+a62);
-  a07=cosf(a62);
+  a07=wmr_cosf(a62);
   a67=(a12*a50);
   a68=(a66+a67);
   a68=(a68/a58);
@@ -363,7 +364,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a73=(a67/a71);
   a72=(a72+a73);
   a69=(a55*a69);
-  a73=sinf(a69);
+  a73=wmr_sinf(a69);
   a73=(a64*a73);
   a72=(a72+a73);
   a74=(a08*a72);
@@ -377,14 +378,14 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a68=(a70*a68);
   a67=(a70*a67);
   a68=(a68-a67);
-  a69=cosf(a69);
+  a69=wmr_cosf(a69);
   a69=(a64*a69);
   a68=(a68+a69);
   a08=(a08*a68);
   a08=(a09+a08);
   a67=(a01*a08);
   a67=(a03+a67);
-  a07=cosf(a67);
+  a07=wmr_cosf(a67);
   a75=(a12*a08);
   a76=(a74+a75);
   a76=(a76/a58);
@@ -407,17 +408,17 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a06=(a02*a06);
   a06=(a00+a06);
   res[0][0]=a06;
-  a06=sinf(a03);
+  a06=wmr_sinf(a03);
   a07=(a06*a05);
-  a10=sinf(a10);
+  a10=wmr_sinf(a10);
   a10=(a10*a66);
   a10=(2.f*a10);
   a07=(a07+a10);
-  a62=sinf(a62);
+  a62=wmr_sinf(a62);
   a62=(a62*a74);
   a62=(2.f*a62);
   a07=(a07+a62);
-  a67=sinf(a67);
+  a67=wmr_sinf(a67);
   a67=(a67*a73);
   a07=(a07+a67);
   a07=(a02*a07);
@@ -462,7 +463,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a59=(a13/a59);
   a63=(a63+a59);
   a55=(a55*a01);
-  a01=sinf(a55);
+  a01=wmr_sinf(a55);
   a01=(a64*a01);
   a63=(a63+a01);
   a72=(a72+a63);
@@ -479,7 +480,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a77=(a12*a77);
   a12=(a12*a13);
   a77=(a77-a12);
-  a55=cosf(a55);
+  a55=wmr_cosf(a55);
   a64=(a64*a55);
   a77=(a77+a64);
   a68=(a68+a77);
@@ -602,7 +603,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a32=3.1415926535897931e+00f;
   a32=(a32-a26);
   a36=(a36*a32);
-  a36=floorf(a36);
+  a36=wmr_floorf(a36);
   a40=(a40*a36);
   a26=(a26+a40);
   res[3][13]=a26;

@@ -26,6 +26,7 @@ extern "C" {
 #endif
 
 #include <math.h>
+#include "wmr_float_math.h"
 
 #ifndef casadi_real
 #define casadi_real float
@@ -80,11 +81,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a01=arg[0][1];
   a00=(a00-a01);
   a01=arg[0][2];
-  a02=cosf(a01);
+  a02=wmr_cosf(a01);
   a03=arg[1][1];
   a04=(a02*a03);
   a05=(a00*a04);
-  a01=sinf(a01);
+  a01=wmr_sinf(a01);
   a06=arg[1][0];
   a07=(a01*a06);
   a08=(a01*a07);
@@ -99,11 +100,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a10=(a10+a11);
   a05=(a05-a10);
   a10=arg[2][2];
-  a11=cosf(a10);
+  a11=wmr_cosf(a10);
   a12=arg[3][0];
   a11=(a11*a12);
   a13=(a02*a11);
-  a10=sinf(a10);
+  a10=wmr_sinf(a10);
   a10=(a10*a12);
   a12=(a01*a10);
   a13=(a13+a12);

@@ -26,6 +26,7 @@ extern "C" {
 #endif
 
 #include <math.h>
+#include "wmr_float_math.h"
 
 #ifndef casadi_real
 #define casadi_real float
@@ -76,11 +77,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real a0, a1, a2;
   a0=arg[0][2];
-  a1=cosf(a0);
+  a1=wmr_cosf(a0);
   a2=arg[1][0];
   a1=(a1*a2);
   res[0][0]=a1;
-  a0=sinf(a0);
+  a0=wmr_sinf(a0);
   a0=(a0*a2);
   res[0][1]=a0;
   a0=arg[1][1];

@@ -26,6 +26,7 @@ extern "C" {
 #endif
 
 #include <math.h>
+#include "wmr_float_math.h"
 
 #ifndef casadi_real
 #define casadi_real float
@@ -91,7 +92,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a0=(a0/a1);
   a2=1.f;
   a3=arg[0][2];
-  a3=cosf(a3);
+  a3=wmr_cosf(a3);
   a2=(a2-a3);
   a3=arg[4][10];
   a2=(a2/a3);

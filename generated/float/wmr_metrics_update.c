@@ -26,6 +26,7 @@ extern "C" {
 #endif
 
 #include <math.h>
+#include "wmr_float_math.h"
 
 #ifndef casadi_real
 #define casadi_real float
@@ -144,7 +145,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a11=3.1415926535897931e+00f;
   a11=(a11-a08);
   a10=(a10*a11);
-  a10=floorf(a10);
+  a10=wmr_floorf(a10);
   a09=(a09*a10);
   a08=(a08+a09);
   a09=casadi_fabs(a08);
@@ -266,7 +267,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a03=(a03<a02);
   a16=2.f;
   a06=(a06/a16);
-  a08=cosf(a08);
+  a08=wmr_cosf(a08);
   a01=(a01-a08);
   a08=arg[4][10];
   a01=(a01/a08);

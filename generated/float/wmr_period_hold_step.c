@@ -26,6 +26,7 @@ extern "C" {
 #endif
 
 #include <math.h>
+#include "wmr_float_math.h"
 
 #ifndef casadi_real
 #define casadi_real float
@@ -87,7 +88,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a02=6.f;
   a02=(a01/a02);
   a03=arg[0][2];
-  a04=cosf(a03);
+  a04=wmr_cosf(a03);
   a05=arg[0][3];
   a04=(a04*a05);
   a06=2.f;
@@ -95,7 +96,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a08=arg[0][4];
   a09=(a07*a08);
   a09=(a03+a09);
-  a10=cosf(a09);
+  a10=wmr_cosf(a09);
   a11=arg[5][7];
   a12=arg[5][5];
   a12=(a11*a12);
@@ -138,7 +139,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a23=arg[5][8];
   a26=arg[5][9];
   a27=(a26*a20);
-  a28=sinf(a27);
+  a28=wmr_sinf(a27);
   a28=(a23*a28);
   a24=(a24+a28);
   a28=(a07*a24);
@@ -153,14 +154,14 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a15=(a21*a15);
   a21=(a21*a06);
   a15=(a15-a21);
-  a27=cosf(a27);
+  a27=wmr_cosf(a27);
   a27=(a23*a27);
   a15=(a15+a27);
   a27=(a07*a15);
   a27=(a08+a27);
   a21=(a07*a27);
   a21=(a03+a21);
-  a06=cosf(a21);
+  a06=wmr_cosf(a21);
   a29=(a11*a27);
   a30=(a28+a29);
   a30=(a30/a16);
@@ -182,7 +183,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a35=(a29/a33);
   a34=(a34+a35);
   a31=(a26*a31);
-  a35=sinf(a31);
+  a35=wmr_sinf(a31);
   a35=(a23*a35);
   a34=(a34+a35);
   a36=(a07*a34);
@@ -196,14 +197,14 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a30=(a32*a30);
   a29=(a32*a29);
   a30=(a30-a29);
-  a31=cosf(a31);
+  a31=wmr_cosf(a31);
   a31=(a23*a31);
   a30=(a30+a31);
   a07=(a07*a30);
   a07=(a08+a07);
   a29=(a01*a07);
   a29=(a03+a29);
-  a06=cosf(a29);
+  a06=wmr_cosf(a29);
   a37=(a11*a07);
   a38=(a36+a37);
   a38=(a38/a16);
@@ -227,17 +228,17 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a00=(a00+a04);
   res[0][0]=a00;
   a00=arg[0][1];
-  a04=sinf(a03);
+  a04=wmr_sinf(a03);
   a04=(a04*a05);
-  a09=sinf(a09);
+  a09=wmr_sinf(a09);
   a09=(a09*a28);
   a09=(2.f*a09);
   a04=(a04+a09);
-  a21=sinf(a21);
+  a21=wmr_sinf(a21);
   a21=(a21*a36);
   a21=(2.f*a21);
   a04=(a04+a21);
-  a29=sinf(a29);
+  a29=wmr_sinf(a29);
   a29=(a29*a35);
   a04=(a04+a29);
   a04=(a02*a04);
@@ -282,7 +283,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a17=(a12/a17);
   a19=(a19+a17);
   a26=(a26*a20);
-  a20=sinf(a26);
+  a20=wmr_sinf(a26);
   a20=(a23*a20);
   a19=(a19+a20);
   a24=(a24+a19);
@@ -299,7 +300,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a13=(a11*a13);
   a11=(a11*a12);
   a13=(a13-a11);
-  a26=cosf(a26);
+  a26=wmr_cosf(a26);
   a23=(a23*a26);
   a13=(a13+a23);
   a15=(a15+a13);

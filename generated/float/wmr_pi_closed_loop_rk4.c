@@ -26,6 +26,7 @@ extern "C" {
 #endif
 
 #include <math.h>
+#include "wmr_float_math.h"
 
 #ifndef casadi_real
 #define casadi_real float
@@ -128,7 +129,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a02=6.f;
   a02=(a01/a02);
   a03=arg[0][2];
-  a04=cosf(a03);
+  a04=wmr_cosf(a03);
   a05=arg[0][3];
   a06=(a04*a05);
   a07=2.f;
@@ -136,7 +137,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a09=arg[0][4];
   a10=(a08*a09);
   a10=(a03+a10);
-  a11=cosf(a10);
+  a11=wmr_cosf(a10);
   a12=arg[8][7];
   a13=arg[8][5];
   a13=(a12*a13);
@@ -156,11 +157,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a19=(a19/a07);
   a21=arg[2][2];
   a21=(a21-a03);
-  a22=cosf(a21);
+  a22=wmr_cosf(a21);
   a23=arg[2][5];
   a24=(a22*a23);
   a25=arg[2][3];
-  a21=sinf(a21);
+  a21=wmr_sinf(a21);
   a26=arg[2][4];
   a27=(a26-a09);
   a28=(a21*a27);
@@ -171,7 +172,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a30=arg[0][1];
   a29=(a29-a30);
   a31=(a04*a29);
-  a32=sinf(a03);
+  a32=wmr_sinf(a03);
   a33=arg[2][0];
   a33=(a33-a00);
   a34=(a32*a33);
@@ -292,7 +293,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a50=arg[8][8];
   a07=arg[8][9];
   a38=(a07*a47);
-  a52=sinf(a38);
+  a52=wmr_sinf(a38);
   a52=(a50*a52);
   a51=(a51+a52);
   a52=(a08*a51);
@@ -307,21 +308,21 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a27=(a48*a27);
   a48=(a48*a18);
   a27=(a27-a48);
-  a38=cosf(a38);
+  a38=wmr_cosf(a38);
   a38=(a50*a38);
   a27=(a27+a38);
   a38=(a08*a27);
   a38=(a09+a38);
   a48=(a08*a38);
   a48=(a03+a48);
-  a18=cosf(a48);
+  a18=wmr_cosf(a48);
   a56=arg[3][2];
   a57=(a56-a10);
-  a58=cosf(a57);
+  a58=wmr_cosf(a57);
   a59=arg[3][5];
   a60=(a58*a59);
   a61=arg[3][3];
-  a57=sinf(a57);
+  a57=wmr_sinf(a57);
   a62=arg[3][4];
   a63=(a62-a38);
   a64=(a57*a63);
@@ -333,7 +334,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a65=(a30+a65);
   a65=(a64-a65);
   a66=(a11*a65);
-  a10=sinf(a10);
+  a10=wmr_sinf(a10);
   a67=arg[3][0];
   a06=(a08*a06);
   a06=(a00+a06);
@@ -473,7 +474,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a81=(a79/a84);
   a85=(a85+a81);
   a82=(a07*a82);
-  a81=sinf(a82);
+  a81=wmr_sinf(a82);
   a81=(a50*a81);
   a85=(a85+a81);
   a74=(a08*a85);
@@ -487,18 +488,18 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a80=(a83*a80);
   a79=(a83*a79);
   a80=(a80-a79);
-  a82=cosf(a82);
+  a82=wmr_cosf(a82);
   a82=(a50*a82);
   a80=(a80+a82);
   a79=(a08*a80);
   a79=(a09+a79);
   a87=(a01*a79);
   a87=(a03+a87);
-  a88=cosf(a87);
+  a88=wmr_cosf(a87);
   a56=(a56-a48);
-  a89=cosf(a56);
+  a89=wmr_cosf(a56);
   a59=(a89*a59);
-  a56=sinf(a56);
+  a56=wmr_sinf(a56);
   a90=(a62-a79);
   a91=(a56*a90);
   a91=(a61*a91);
@@ -508,7 +509,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a52=(a30+a52);
   a64=(a64-a52);
   a52=(a18*a64);
-  a48=sinf(a48);
+  a48=wmr_sinf(a48);
   a53=(a08*a53);
   a53=(a00+a53);
   a67=(a67-a53);
@@ -640,7 +641,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a48=(a48*a74);
   a74=(2.f*a48);
   a32=(a32+a74);
-  a74=sinf(a87);
+  a74=wmr_sinf(a87);
   a10=(a74*a81);
   a32=(a32+a10);
   a32=(a02*a32);
@@ -666,11 +667,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a51=(a51+a76);
   a76=arg[4][2];
   a76=(a76-a87);
-  a87=cosf(a76);
+  a87=wmr_cosf(a76);
   a85=arg[4][5];
   a03=(a87*a85);
   a38=arg[4][3];
-  a76=sinf(a76);
+  a76=wmr_sinf(a76);
   a83=arg[4][4];
   a56=(a83-a82);
   a79=(a76*a56);
@@ -812,7 +813,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a43=(a13/a43);
   a46=(a46+a43);
   a07=(a07*a47);
-  a47=sinf(a07);
+  a47=wmr_sinf(a07);
   a47=(a50*a47);
   a46=(a46+a47);
   a51=(a51+a46);
@@ -829,7 +830,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a25=(a12*a25);
   a12=(a12*a13);
   a25=(a25-a12);
-  a07=cosf(a07);
+  a07=wmr_cosf(a07);
   a50=(a50*a07);
   a25=(a25+a50);
   a27=(a27+a25);

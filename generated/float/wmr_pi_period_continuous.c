@@ -26,6 +26,7 @@ extern "C" {
 #endif
 
 #include <math.h>
+#include "wmr_float_math.h"
 
 #ifndef casadi_real
 #define casadi_real float
@@ -134,7 +135,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a002=6.f;
   a002=(a001/a002);
   a003=arg[0][2];
-  a004=cosf(a003);
+  a004=wmr_cosf(a003);
   a005=arg[0][3];
   a006=(a004*a005);
   a007=2.f;
@@ -142,7 +143,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a009=arg[0][4];
   a010=(a008*a009);
   a010=(a003+a010);
-  a011=cosf(a010);
+  a011=wmr_cosf(a010);
   a012=arg[8][7];
   a013=arg[8][5];
   a013=(a012*a013);
@@ -162,11 +163,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a023=(a021/a007);
   a024=arg[2][2];
   a025=(a024-a003);
-  a026=cosf(a025);
+  a026=wmr_cosf(a025);
   a027=arg[2][5];
   a028=(a026*a027);
   a029=arg[2][3];
-  a030=sinf(a025);
+  a030=wmr_sinf(a025);
   a031=arg[2][4];
   a032=(a031-a009);
   a033=(a030*a032);
@@ -177,7 +178,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a035=arg[0][1];
   a036=(a034-a035);
   a037=(a004*a036);
-  a038=sinf(a003);
+  a038=wmr_sinf(a003);
   a039=arg[2][0];
   a040=(a039-a000);
   a041=(a038*a040);
@@ -298,7 +299,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a066=arg[8][8];
   a070=arg[8][9];
   a071=(a070*a063);
-  a072=sinf(a071);
+  a072=wmr_sinf(a071);
   a072=(a066*a072);
   a067=(a067+a072);
   a072=(a008*a067);
@@ -313,21 +314,21 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a058=(a064*a058);
   a064=(a064*a007);
   a058=(a058-a064);
-  a071=cosf(a071);
+  a071=wmr_cosf(a071);
   a071=(a066*a071);
   a058=(a058+a071);
   a071=(a008*a058);
   a071=(a009+a071);
   a064=(a008*a071);
   a064=(a003+a064);
-  a007=cosf(a064);
+  a007=wmr_cosf(a064);
   a076=arg[3][2];
   a077=(a076-a010);
-  a078=cosf(a077);
+  a078=wmr_cosf(a077);
   a079=arg[3][5];
   a080=(a078*a079);
   a081=arg[3][3];
-  a077=sinf(a077);
+  a077=wmr_sinf(a077);
   a082=arg[3][4];
   a083=(a082-a071);
   a084=(a077*a083);
@@ -339,7 +340,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a085=(a035+a085);
   a085=(a084-a085);
   a086=(a011*a085);
-  a010=sinf(a010);
+  a010=wmr_sinf(a010);
   a087=arg[3][0];
   a006=(a008*a006);
   a006=(a000+a006);
@@ -479,7 +480,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a106=(a104/a109);
   a110=(a110+a106);
   a107=(a070*a107);
-  a106=sinf(a107);
+  a106=wmr_sinf(a107);
   a106=(a066*a106);
   a110=(a110+a106);
   a098=(a008*a110);
@@ -493,18 +494,18 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a105=(a108*a105);
   a104=(a108*a104);
   a105=(a105-a104);
-  a107=cosf(a107);
+  a107=wmr_cosf(a107);
   a107=(a066*a107);
   a105=(a105+a107);
   a104=(a008*a105);
   a104=(a009+a104);
   a112=(a001*a104);
   a112=(a003+a112);
-  a113=cosf(a112);
+  a113=wmr_cosf(a112);
   a076=(a076-a064);
-  a114=cosf(a076);
+  a114=wmr_cosf(a076);
   a079=(a114*a079);
-  a076=sinf(a076);
+  a076=wmr_sinf(a076);
   a115=(a082-a104);
   a116=(a076*a115);
   a116=(a081*a116);
@@ -514,7 +515,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a072=(a035+a072);
   a084=(a084-a072);
   a072=(a007*a084);
-  a064=sinf(a064);
+  a064=wmr_sinf(a064);
   a073=(a008*a073);
   a073=(a000+a073);
   a087=(a087-a073);
@@ -646,7 +647,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a064=(a064*a098);
   a098=(2.f*a064);
   a038=(a038+a098);
-  a098=sinf(a112);
+  a098=wmr_sinf(a112);
   a010=(a098*a106);
   a038=(a038+a010);
   a038=(a002*a038);
@@ -672,11 +673,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a110=(a110+a100);
   a100=arg[4][2];
   a100=(a100-a112);
-  a112=cosf(a100);
+  a112=wmr_cosf(a100);
   a071=arg[4][5];
   a108=(a112*a071);
   a076=arg[4][3];
-  a100=sinf(a100);
+  a100=wmr_sinf(a100);
   a104=arg[4][4];
   a038=(a104-a107);
   a010=(a100*a038);
@@ -818,7 +819,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a060=(a013/a060);
   a065=(a065+a060);
   a070=(a070*a001);
-  a001=sinf(a070);
+  a001=wmr_sinf(a070);
   a001=(a066*a001);
   a065=(a065+a001);
   a110=(a110+a065);
@@ -835,7 +836,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a048=(a012*a048);
   a012=(a012*a013);
   a048=(a048-a012);
-  a070=cosf(a070);
+  a070=wmr_cosf(a070);
   a066=(a066*a070);
   a048=(a048+a066);
   a105=(a105+a048);
@@ -921,7 +922,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a024=3.1415926535897931e+00f;
   a024=(a024-a025);
   a029=(a029*a024);
-  a029=floorf(a029);
+  a029=wmr_floorf(a029);
   a031=(a031*a029);
   a031=(a025+a031);
   res[2][13]=a031;

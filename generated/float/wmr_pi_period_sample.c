@@ -26,6 +26,7 @@ extern "C" {
 #endif
 
 #include <math.h>
+#include "wmr_float_math.h"
 
 #ifndef casadi_real
 #define casadi_real float
@@ -132,7 +133,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a02=6.f;
   a02=(a01/a02);
   a03=arg[0][2];
-  a04=cosf(a03);
+  a04=wmr_cosf(a03);
   a05=arg[0][3];
   a06=(a04*a05);
   a07=2.f;
@@ -140,7 +141,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a09=arg[0][4];
   a10=(a08*a09);
   a10=(a03+a10);
-  a11=cosf(a10);
+  a11=wmr_cosf(a10);
   a12=arg[7][7];
   a13=arg[7][5];
   a13=(a12*a13);
@@ -162,11 +163,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a25=arg[2][2];
   a25=(a03+a25);
   a26=(a24-a25);
-  a27=cosf(a26);
+  a27=wmr_cosf(a26);
   a28=arg[3][5];
   a29=(a27*a28);
   a30=arg[3][3];
-  a31=sinf(a26);
+  a31=wmr_sinf(a26);
   a32=arg[3][4];
   a33=arg[2][4];
   a33=(a09+a33);
@@ -175,14 +176,14 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a35=(a30*a35);
   a29=(a29-a35);
   a35=arg[6][9];
-  a36=cosf(a25);
+  a36=wmr_cosf(a25);
   a37=arg[3][1];
   a38=arg[0][1];
   a39=arg[2][1];
   a39=(a38+a39);
   a39=(a37-a39);
   a40=(a36*a39);
-  a25=sinf(a25);
+  a25=wmr_sinf(a25);
   a41=arg[3][0];
   a42=arg[2][0];
   a42=(a00+a42);
@@ -307,7 +308,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a58=arg[7][8];
   a48=arg[7][9];
   a25=(a48*a55);
-  a60=sinf(a25);
+  a60=wmr_sinf(a25);
   a60=(a58*a60);
   a59=(a59+a60);
   a60=(a08*a59);
@@ -322,14 +323,14 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a50=(a56*a50);
   a56=(a56*a07);
   a50=(a50-a56);
-  a25=cosf(a25);
+  a25=wmr_cosf(a25);
   a25=(a58*a25);
   a50=(a50+a25);
   a25=(a08*a50);
   a25=(a09+a25);
   a56=(a08*a25);
   a56=(a03+a56);
-  a07=cosf(a56);
+  a07=wmr_cosf(a56);
   a61=(a12*a25);
   a62=(a60+a61);
   a62=(a62/a51);
@@ -351,7 +352,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a67=(a61/a65);
   a66=(a66+a67);
   a63=(a48*a63);
-  a67=sinf(a63);
+  a67=wmr_sinf(a63);
   a67=(a58*a67);
   a66=(a66+a67);
   a68=(a08*a66);
@@ -365,14 +366,14 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a62=(a64*a62);
   a61=(a64*a61);
   a62=(a62-a61);
-  a63=cosf(a63);
+  a63=wmr_cosf(a63);
   a63=(a58*a63);
   a62=(a62+a63);
   a08=(a08*a62);
   a08=(a09+a08);
   a61=(a01*a08);
   a61=(a03+a61);
-  a07=cosf(a61);
+  a07=wmr_cosf(a61);
   a69=(a12*a08);
   a70=(a68+a69);
   a70=(a70/a51);
@@ -395,17 +396,17 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a06=(a02*a06);
   a06=(a00+a06);
   res[0][0]=a06;
-  a06=sinf(a03);
+  a06=wmr_sinf(a03);
   a07=(a06*a05);
-  a10=sinf(a10);
+  a10=wmr_sinf(a10);
   a10=(a10*a60);
   a10=(2.f*a10);
   a07=(a07+a10);
-  a56=sinf(a56);
+  a56=wmr_sinf(a56);
   a56=(a56*a68);
   a56=(2.f*a56);
   a07=(a07+a56);
-  a61=sinf(a61);
+  a61=wmr_sinf(a61);
   a61=(a61*a67);
   a07=(a07+a61);
   a07=(a02*a07);
@@ -450,7 +451,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a52=(a13/a52);
   a57=(a57+a52);
   a48=(a48*a01);
-  a01=sinf(a48);
+  a01=wmr_sinf(a48);
   a01=(a58*a01);
   a57=(a57+a01);
   a66=(a66+a57);
@@ -467,7 +468,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a71=(a12*a71);
   a12=(a12*a13);
   a71=(a71-a12);
-  a48=cosf(a48);
+  a48=wmr_cosf(a48);
   a58=(a58*a48);
   a71=(a71+a58);
   a62=(a62+a71);
@@ -536,7 +537,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a32=3.1415926535897931e+00f;
   a32=(a32-a26);
   a36=(a36*a32);
-  a36=floorf(a36);
+  a36=wmr_floorf(a36);
   a40=(a40*a36);
   a26=(a26+a40);
   res[3][13]=a26;

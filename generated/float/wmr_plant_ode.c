@@ -26,6 +26,7 @@ extern "C" {
 #endif
 
 #include <math.h>
+#include "wmr_float_math.h"
 
 #ifndef casadi_real
 #define casadi_real float
@@ -80,11 +81,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   a00=arg[0][2];
-  a01=cosf(a00);
+  a01=wmr_cosf(a00);
   a02=arg[0][3];
   a01=(a01*a02);
   res[0][0]=a01;
-  a00=sinf(a00);
+  a00=wmr_sinf(a00);
   a00=(a00*a02);
   res[0][1]=a00;
   a00=arg[0][4];
@@ -129,7 +130,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a06=arg[3][8];
   a11=arg[3][9];
   a11=(a11*a10);
-  a10=sinf(a11);
+  a10=wmr_sinf(a11);
   a10=(a06*a10);
   a09=(a09+a10);
   res[0][3]=a09;
@@ -140,7 +141,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a09=(a01*a04);
   a01=(a01*a03);
   a09=(a09-a01);
-  a11=cosf(a11);
+  a11=wmr_cosf(a11);
   a06=(a06*a11);
   a09=(a09+a06);
   res[0][4]=a09;

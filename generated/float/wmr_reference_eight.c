@@ -26,6 +26,7 @@ extern "C" {
 #endif
 
 #include <math.h>
+#include "wmr_float_math.h"
 
 #ifndef casadi_real
 #define casadi_real float
@@ -83,10 +84,10 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a01=1.0471975511965977e-01f;
   a02=arg[0][0];
   a02=(a01*a02);
-  a03=sinf(a02);
+  a03=wmr_sinf(a02);
   a00=(a00*a03);
   res[0][0]=a00;
-  a02=cosf(a02);
+  a02=wmr_cosf(a02);
   a04=(a00*a02);
   res[0][1]=a04;
   a04=5.2359877559829882e-01f;

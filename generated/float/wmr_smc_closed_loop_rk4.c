@@ -26,6 +26,7 @@ extern "C" {
 #endif
 
 #include <math.h>
+#include "wmr_float_math.h"
 
 #ifndef casadi_real
 #define casadi_real float
@@ -128,7 +129,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a02=6.f;
   a02=(a01/a02);
   a03=arg[0][2];
-  a04=cosf(a03);
+  a04=wmr_cosf(a03);
   a05=arg[0][3];
   a06=(a04*a05);
   a07=2.f;
@@ -136,7 +137,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a09=arg[0][4];
   a10=(a08*a09);
   a10=(a03+a10);
-  a11=cosf(a10);
+  a11=wmr_cosf(a10);
   a12=arg[8][7];
   a13=arg[8][5];
   a13=(a12*a13);
@@ -156,11 +157,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a19=(a19/a07);
   a21=arg[2][2];
   a21=(a21-a03);
-  a22=cosf(a21);
+  a22=wmr_cosf(a21);
   a23=arg[2][5];
   a24=(a22*a23);
   a25=arg[2][3];
-  a21=sinf(a21);
+  a21=wmr_sinf(a21);
   a26=arg[2][4];
   a27=(a26-a09);
   a28=(a21*a27);
@@ -171,7 +172,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a30=arg[0][1];
   a29=(a29-a30);
   a31=(a04*a29);
-  a32=sinf(a03);
+  a32=wmr_sinf(a03);
   a33=arg[2][0];
   a33=(a33-a00);
   a34=(a32*a33);
@@ -303,7 +304,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a51=arg[8][8];
   a07=arg[8][9];
   a41=(a07*a48);
-  a53=sinf(a41);
+  a53=wmr_sinf(a41);
   a53=(a51*a53);
   a52=(a52+a53);
   a53=(a08*a52);
@@ -318,21 +319,21 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a22=(a49*a22);
   a49=(a49*a18);
   a22=(a22-a49);
-  a41=cosf(a41);
+  a41=wmr_cosf(a41);
   a41=(a51*a41);
   a22=(a22+a41);
   a41=(a08*a22);
   a41=(a09+a41);
   a49=(a08*a41);
   a49=(a03+a49);
-  a18=cosf(a49);
+  a18=wmr_cosf(a49);
   a57=arg[3][2];
   a58=(a57-a10);
-  a59=cosf(a58);
+  a59=wmr_cosf(a58);
   a60=arg[3][5];
   a61=(a59*a60);
   a62=arg[3][3];
-  a58=sinf(a58);
+  a58=wmr_sinf(a58);
   a63=arg[3][4];
   a64=(a63-a41);
   a65=(a58*a64);
@@ -344,7 +345,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a66=(a30+a66);
   a66=(a65-a66);
   a67=(a11*a66);
-  a10=sinf(a10);
+  a10=wmr_sinf(a10);
   a68=arg[3][0];
   a06=(a08*a06);
   a06=(a00+a06);
@@ -494,7 +495,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a82=(a80/a85);
   a86=(a86+a82);
   a83=(a07*a83);
-  a82=sinf(a83);
+  a82=wmr_sinf(a83);
   a82=(a51*a82);
   a86=(a86+a82);
   a75=(a08*a86);
@@ -508,18 +509,18 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a81=(a84*a81);
   a80=(a84*a80);
   a81=(a81-a80);
-  a83=cosf(a83);
+  a83=wmr_cosf(a83);
   a83=(a51*a83);
   a81=(a81+a83);
   a80=(a08*a81);
   a80=(a09+a80);
   a88=(a01*a80);
   a88=(a03+a88);
-  a89=cosf(a88);
+  a89=wmr_cosf(a88);
   a57=(a57-a49);
-  a90=cosf(a57);
+  a90=wmr_cosf(a57);
   a60=(a90*a60);
-  a57=sinf(a57);
+  a57=wmr_sinf(a57);
   a91=(a63-a80);
   a92=(a57*a91);
   a92=(a62*a92);
@@ -529,7 +530,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a53=(a30+a53);
   a65=(a65-a53);
   a53=(a18*a65);
-  a49=sinf(a49);
+  a49=wmr_sinf(a49);
   a54=(a08*a54);
   a54=(a00+a54);
   a68=(a68-a54);
@@ -671,7 +672,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a49=(a49*a75);
   a75=(2.f*a49);
   a32=(a32+a75);
-  a75=sinf(a88);
+  a75=wmr_sinf(a88);
   a10=(a75*a82);
   a32=(a32+a10);
   a32=(a02*a32);
@@ -697,11 +698,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a52=(a52+a77);
   a77=arg[4][2];
   a77=(a77-a88);
-  a88=cosf(a77);
+  a88=wmr_cosf(a77);
   a86=arg[4][5];
   a03=(a88*a86);
   a41=arg[4][3];
-  a77=sinf(a77);
+  a77=wmr_sinf(a77);
   a84=arg[4][4];
   a57=(a84-a83);
   a80=(a77*a57);
@@ -853,7 +854,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a04=(a13/a04);
   a47=(a47+a04);
   a07=(a07*a48);
-  a48=sinf(a07);
+  a48=wmr_sinf(a07);
   a48=(a51*a48);
   a47=(a47+a48);
   a52=(a52+a47);
@@ -870,7 +871,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a25=(a12*a25);
   a12=(a12*a13);
   a25=(a25-a12);
-  a07=cosf(a07);
+  a07=wmr_cosf(a07);
   a51=(a51*a07);
   a25=(a25+a51);
   a22=(a22+a25);

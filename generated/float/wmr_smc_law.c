@@ -26,6 +26,7 @@ extern "C" {
 #endif
 
 #include <math.h>
+#include "wmr_float_math.h"
 
 #ifndef casadi_real
 #define casadi_real float
@@ -134,11 +135,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a10=arg[2][2];
   a11=arg[0][2];
   a10=(a10-a11);
-  a12=cosf(a10);
+  a12=wmr_cosf(a10);
   a13=arg[2][5];
   a14=(a12*a13);
   a15=arg[2][3];
-  a16=sinf(a10);
+  a16=wmr_sinf(a10);
   a17=arg[2][4];
   a18=arg[1][1];
   a19=(a17-a18);
@@ -146,12 +147,12 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a20=(a15*a20);
   a14=(a14-a20);
   a20=arg[4][9];
-  a21=cosf(a11);
+  a21=wmr_cosf(a11);
   a22=arg[2][1];
   a23=arg[0][1];
   a22=(a22-a23);
   a23=(a21*a22);
-  a11=sinf(a11);
+  a11=wmr_sinf(a11);
   a24=arg[2][0];
   a25=arg[0][0];
   a24=(a24-a25);
@@ -325,7 +326,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a17=3.1415926535897931e+00f;
   a17=(a17-a10);
   a21=(a21*a17);
-  a21=floorf(a21);
+  a21=wmr_floorf(a21);
   a23=(a23*a21);
   a10=(a10+a23);
   res[5][2]=a10;

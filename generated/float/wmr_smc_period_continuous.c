@@ -26,6 +26,7 @@ extern "C" {
 #endif
 
 #include <math.h>
+#include "wmr_float_math.h"
 
 #ifndef casadi_real
 #define casadi_real float
@@ -134,7 +135,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a002=6.f;
   a002=(a001/a002);
   a003=arg[0][2];
-  a004=cosf(a003);
+  a004=wmr_cosf(a003);
   a005=arg[0][3];
   a006=(a004*a005);
   a007=2.f;
@@ -142,7 +143,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a009=arg[0][4];
   a010=(a008*a009);
   a010=(a003+a010);
-  a011=cosf(a010);
+  a011=wmr_cosf(a010);
   a012=arg[8][7];
   a013=arg[8][5];
   a013=(a012*a013);
@@ -162,11 +163,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a023=(a021/a007);
   a024=arg[2][2];
   a025=(a024-a003);
-  a026=cosf(a025);
+  a026=wmr_cosf(a025);
   a027=arg[2][5];
   a028=(a026*a027);
   a029=arg[2][3];
-  a030=sinf(a025);
+  a030=wmr_sinf(a025);
   a031=arg[2][4];
   a032=(a031-a009);
   a033=(a030*a032);
@@ -177,7 +178,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a035=arg[0][1];
   a036=(a034-a035);
   a037=(a004*a036);
-  a038=sinf(a003);
+  a038=wmr_sinf(a003);
   a039=arg[2][0];
   a040=(a039-a000);
   a041=(a038*a040);
@@ -309,7 +310,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a069=arg[8][8];
   a073=arg[8][9];
   a074=(a073*a066);
-  a075=sinf(a074);
+  a075=wmr_sinf(a074);
   a075=(a069*a075);
   a070=(a070+a075);
   a075=(a008*a070);
@@ -324,21 +325,21 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a062=(a067*a062);
   a067=(a067*a007);
   a062=(a062-a067);
-  a074=cosf(a074);
+  a074=wmr_cosf(a074);
   a074=(a069*a074);
   a062=(a062+a074);
   a074=(a008*a062);
   a074=(a009+a074);
   a067=(a008*a074);
   a067=(a003+a067);
-  a007=cosf(a067);
+  a007=wmr_cosf(a067);
   a079=arg[3][2];
   a080=(a079-a010);
-  a081=cosf(a080);
+  a081=wmr_cosf(a080);
   a082=arg[3][5];
   a083=(a081*a082);
   a084=arg[3][3];
-  a080=sinf(a080);
+  a080=wmr_sinf(a080);
   a085=arg[3][4];
   a086=(a085-a074);
   a087=(a080*a086);
@@ -350,7 +351,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a088=(a035+a088);
   a088=(a087-a088);
   a089=(a011*a088);
-  a010=sinf(a010);
+  a010=wmr_sinf(a010);
   a090=arg[3][0];
   a006=(a008*a006);
   a006=(a000+a006);
@@ -500,7 +501,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a109=(a107/a112);
   a113=(a113+a109);
   a110=(a073*a110);
-  a109=sinf(a110);
+  a109=wmr_sinf(a110);
   a109=(a069*a109);
   a113=(a113+a109);
   a101=(a008*a113);
@@ -514,18 +515,18 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a108=(a111*a108);
   a107=(a111*a107);
   a108=(a108-a107);
-  a110=cosf(a110);
+  a110=wmr_cosf(a110);
   a110=(a069*a110);
   a108=(a108+a110);
   a107=(a008*a108);
   a107=(a009+a107);
   a115=(a001*a107);
   a115=(a003+a115);
-  a116=cosf(a115);
+  a116=wmr_cosf(a115);
   a079=(a079-a067);
-  a117=cosf(a079);
+  a117=wmr_cosf(a079);
   a082=(a117*a082);
-  a079=sinf(a079);
+  a079=wmr_sinf(a079);
   a118=(a085-a107);
   a119=(a079*a118);
   a119=(a084*a119);
@@ -535,7 +536,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a075=(a035+a075);
   a087=(a087-a075);
   a075=(a007*a087);
-  a067=sinf(a067);
+  a067=wmr_sinf(a067);
   a076=(a008*a076);
   a076=(a000+a076);
   a090=(a090-a076);
@@ -677,7 +678,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a067=(a067*a101);
   a101=(2.f*a067);
   a038=(a038+a101);
-  a101=sinf(a115);
+  a101=wmr_sinf(a115);
   a010=(a101*a109);
   a038=(a038+a010);
   a038=(a002*a038);
@@ -703,11 +704,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a113=(a113+a103);
   a103=arg[4][2];
   a103=(a103-a115);
-  a115=cosf(a103);
+  a115=wmr_cosf(a103);
   a074=arg[4][5];
   a111=(a115*a074);
   a079=arg[4][3];
-  a103=sinf(a103);
+  a103=wmr_sinf(a103);
   a107=arg[4][4];
   a038=(a107-a110);
   a010=(a103*a038);
@@ -859,7 +860,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a064=(a013/a064);
   a068=(a068+a064);
   a073=(a073*a001);
-  a001=sinf(a073);
+  a001=wmr_sinf(a073);
   a001=(a069*a001);
   a068=(a068+a001);
   a113=(a113+a068);
@@ -876,7 +877,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a041=(a012*a041);
   a012=(a012*a013);
   a041=(a041-a012);
-  a073=cosf(a073);
+  a073=wmr_cosf(a073);
   a069=(a069*a073);
   a041=(a041+a069);
   a108=(a108+a041);
@@ -962,7 +963,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a024=3.1415926535897931e+00f;
   a024=(a024-a025);
   a029=(a029*a024);
-  a029=floorf(a029);
+  a029=wmr_floorf(a029);
   a031=(a031*a029);
   a031=(a025+a031);
   res[2][13]=a031;

@@ -26,6 +26,7 @@ extern "C" {
 #endif
 
 #include <math.h>
+#include "wmr_float_math.h"
 
 #ifndef casadi_real
 #define casadi_real float
@@ -133,7 +134,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a02=6.f;
   a02=(a01/a02);
   a03=arg[0][2];
-  a04=cosf(a03);
+  a04=wmr_cosf(a03);
   a05=arg[0][3];
   a06=(a04*a05);
   a07=2.f;
@@ -141,7 +142,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a09=arg[0][4];
   a10=(a08*a09);
   a10=(a03+a10);
-  a11=cosf(a10);
+  a11=wmr_cosf(a10);
   a12=arg[7][7];
   a13=arg[7][5];
   a13=(a12*a13);
@@ -163,11 +164,11 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a25=arg[2][2];
   a25=(a03+a25);
   a26=(a24-a25);
-  a27=cosf(a26);
+  a27=wmr_cosf(a26);
   a28=arg[3][5];
   a29=(a27*a28);
   a30=arg[3][3];
-  a31=sinf(a26);
+  a31=wmr_sinf(a26);
   a32=arg[3][4];
   a33=arg[2][4];
   a33=(a09+a33);
@@ -176,14 +177,14 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a35=(a30*a35);
   a29=(a29-a35);
   a35=arg[6][9];
-  a36=cosf(a25);
+  a36=wmr_cosf(a25);
   a37=arg[3][1];
   a38=arg[0][1];
   a39=arg[2][1];
   a39=(a38+a39);
   a39=(a37-a39);
   a40=(a36*a39);
-  a25=sinf(a25);
+  a25=wmr_sinf(a25);
   a41=arg[3][0];
   a42=arg[2][0];
   a42=(a00+a42);
@@ -319,7 +320,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a60=arg[7][8];
   a34=arg[7][9];
   a46=(a34*a57);
-  a62=sinf(a46);
+  a62=wmr_sinf(a46);
   a62=(a60*a62);
   a61=(a61+a62);
   a62=(a08*a61);
@@ -334,14 +335,14 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a53=(a58*a53);
   a58=(a58*a07);
   a53=(a53-a58);
-  a46=cosf(a46);
+  a46=wmr_cosf(a46);
   a46=(a60*a46);
   a53=(a53+a46);
   a46=(a08*a53);
   a46=(a09+a46);
   a58=(a08*a46);
   a58=(a03+a58);
-  a07=cosf(a58);
+  a07=wmr_cosf(a58);
   a63=(a12*a46);
   a64=(a62+a63);
   a64=(a64/a54);
@@ -363,7 +364,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a69=(a63/a67);
   a68=(a68+a69);
   a65=(a34*a65);
-  a69=sinf(a65);
+  a69=wmr_sinf(a65);
   a69=(a60*a69);
   a68=(a68+a69);
   a70=(a08*a68);
@@ -377,14 +378,14 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a64=(a66*a64);
   a63=(a66*a63);
   a64=(a64-a63);
-  a65=cosf(a65);
+  a65=wmr_cosf(a65);
   a65=(a60*a65);
   a64=(a64+a65);
   a08=(a08*a64);
   a08=(a09+a08);
   a63=(a01*a08);
   a63=(a03+a63);
-  a07=cosf(a63);
+  a07=wmr_cosf(a63);
   a71=(a12*a08);
   a72=(a70+a71);
   a72=(a72/a54);
@@ -407,17 +408,17 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a06=(a02*a06);
   a06=(a00+a06);
   res[0][0]=a06;
-  a06=sinf(a03);
+  a06=wmr_sinf(a03);
   a07=(a06*a05);
-  a10=sinf(a10);
+  a10=wmr_sinf(a10);
   a10=(a10*a62);
   a10=(2.f*a10);
   a07=(a07+a10);
-  a58=sinf(a58);
+  a58=wmr_sinf(a58);
   a58=(a58*a70);
   a58=(2.f*a58);
   a07=(a07+a58);
-  a63=sinf(a63);
+  a63=wmr_sinf(a63);
   a63=(a63*a69);
   a07=(a07+a63);
   a07=(a02*a07);
@@ -462,7 +463,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a55=(a13/a55);
   a59=(a59+a55);
   a34=(a34*a01);
-  a01=sinf(a34);
+  a01=wmr_sinf(a34);
   a01=(a60*a01);
   a59=(a59+a01);
   a68=(a68+a59);
@@ -479,7 +480,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a73=(a12*a73);
   a12=(a12*a13);
   a73=(a73-a12);
-  a34=cosf(a34);
+  a34=wmr_cosf(a34);
   a60=(a60*a34);
   a73=(a73+a60);
   a64=(a64+a73);
@@ -548,7 +549,7 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a32=3.1415926535897931e+00f;
   a32=(a32-a26);
   a36=(a36*a32);
-  a36=floorf(a36);
+  a36=wmr_floorf(a36);
   a40=(a40*a36);
   a26=(a26+a40);
   res[3][13]=a26;

@@ -26,6 +26,7 @@ extern "C" {
 #endif
 
 #include <math.h>
+#include "wmr_float_math.h"
 
 #ifndef casadi_real
 #define casadi_real float
@@ -74,12 +75,12 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real a0, a1, a2, a3, a4, a5, a6;
   a0=arg[0][2];
-  a1=cosf(a0);
+  a1=wmr_cosf(a0);
   a2=arg[1][0];
   a3=arg[0][0];
   a2=(a2-a3);
   a3=(a1*a2);
-  a4=sinf(a0);
+  a4=wmr_sinf(a0);
   a5=arg[1][1];
   a6=arg[0][1];
   a5=(a5-a6);

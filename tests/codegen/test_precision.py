@@ -6,6 +6,7 @@ import pytest
 
 from wmr_asmc.codegen import compile as build
 from wmr_asmc.codegen import emit
+from wmr_asmc.codegen.precision import FLOAT
 
 DOUBLE_LIBM = {"sin", "cos", "tan", "atan2", "atan", "asin", "acos", "sqrt", "fabs", "fmin",
                "fmax", "pow", "exp", "log", "sincos", "floor", "ceil", "fmod", "hypot"}
@@ -42,3 +43,14 @@ def test_codegen_float_rewrite_leaves_no_double_literal_or_call():
     assert text == "a=sinf(b)*2.f+fmaxf(c, 1.5e-03f);\nx=atan2f(y, z);"
     with pytest.raises(ValueError, match="lgamma"):
         emit.to_float("a=lgamma(b);", "example.c")
+
+
+def test_codegen_float_own_math_replaces_libm_and_includes_its_header():
+    text = emit.to_float("#include <math.h>\na=sin(b)+cos(b)*floor(c)+sqrt(d);", "example.c",
+                         FLOAT.own_math)
+    assert text == "#include <math.h>\na=wmr_sinf(b)+wmr_cosf(b)*wmr_floorf(c)+sqrtf(d);"
+    included = emit.include_own_math(text, FLOAT, "example.c")
+    assert included.startswith(f'#include <math.h>\n#include "{FLOAT.own_math_header}"\n')
+    assert emit.include_own_math("a=sqrtf(d);", FLOAT, "example.c") == "a=sqrtf(d);"
+    with pytest.raises(ValueError, match="example.c"):
+        emit.include_own_math("a=wmr_sinf(b);", FLOAT, "example.c")

@@ -1,0 +1,89 @@
+"""The float build's own sine, cosine and floor (codegen/float_math.py) against numpy's.
+
+The arguments: uniform over [-FAST_LIMIT, FAST_LIMIT], every float near each
+multiple of pi/2 there (where a reduction loses most), small ones, the limit
+itself, and beyond it, where libm's value must come back bit for bit.  The
+reference is numpy's float64 sin/cos of the same float32 argument, an
+independent path from both the polynomials and newlib/glibc's float libm.
+The program is built with the sanitizers, so a conversion out of range (or
+any other undefined behaviour) in the header fails the test too.
+"""
+
+from __future__ import annotations
+
+import subprocess
+
+import numpy as np
+import pytest
+
+from wmr_asmc.codegen import compile as build
+from wmr_asmc.codegen import float_math
+
+MAIN = build.CHECK_PROGRAMS / "check_float_math.c"
+
+
+@pytest.fixture(scope="module")
+def evaluate(tmp_path_factory):
+    program = build.compile_program(MAIN, [], tmp_path_factory.mktemp("float_math") / "check",
+                                    "float", sanitize=True)
+
+    def run(arguments: np.ndarray) -> np.ndarray:
+        done = subprocess.run([str(program)], input=arguments.astype("<f4").tobytes(),
+                              capture_output=True, check=True)
+        return np.frombuffer(done.stdout, dtype="<f4").reshape(-1, 5)
+    return run
+
+
+def _inside() -> np.ndarray:
+    limit = float_math.FAST_LIMIT
+    generator = np.random.default_rng(20261224)
+    uniform = generator.uniform(-limit, limit, 200_000)
+    small = generator.uniform(-1.0, 1.0, 20_000)
+    k = np.arange(-int(limit * 2 / np.pi), int(limit * 2 / np.pi) + 1)
+    nearest = (k * (np.pi / 2)).astype(np.float32)
+    around = [nearest]
+    up, down = nearest.copy(), nearest.copy()
+    for _ in range(4):
+        up, down = np.nextafter(up, np.float32(np.inf)), np.nextafter(down, np.float32(-np.inf))
+        around += [up, down]
+    arguments = np.concatenate([uniform, small, *around, [limit, -limit, 0.0, -0.0]])
+    return arguments.astype(np.float32)
+
+
+def test_float_math_sine_and_cosine_within_stated_error(evaluate):
+    arguments = _inside()
+    values = evaluate(arguments).astype(np.float64)
+    exact = arguments.astype(np.float64)
+    errors = np.abs(values[:, :2] - np.column_stack([np.sin(exact), np.cos(exact)]))
+    assert errors.max() <= float_math.ABSOLUTE_ERROR, \
+        f"largest error {errors.max():.3g} at x = {arguments[errors.max(axis=1).argmax()]!r}"
+    libm = np.abs(values[:, 2:4] - np.column_stack([np.sin(exact), np.cos(exact)]))
+    assert libm.max() <= float_math.ABSOLUTE_ERROR      # the bound is libm's own class
+
+
+def test_float_math_beyond_limit_is_libm_bit_for_bit(evaluate):
+    limit = float_math.FAST_LIMIT
+    generator = np.random.default_rng(7)
+    beyond = np.concatenate([generator.uniform(limit, 1e6, 20_000),
+                             -generator.uniform(limit, 1e6, 20_000),
+                             [np.nextafter(np.float32(limit), np.float32(np.inf)), 1e30, -1e30]])
+    values = evaluate(beyond.astype(np.float32))
+    assert np.array_equal(values[:, :2].view(np.uint32), values[:, 2:4].view(np.uint32))
+
+
+def test_float_math_non_finite_argument_gives_nan(evaluate):
+    values = evaluate(np.array([np.inf, -np.inf, np.nan], dtype=np.float32))
+    assert np.isnan(values[:, :2]).all()
+
+
+def test_float_math_floor_equals_numpy_floor(evaluate):
+    generator = np.random.default_rng(11)
+    integral = np.float32(2.0 ** 23)
+    arguments = np.concatenate([
+        generator.uniform(-1e6, 1e6, 50_000), generator.uniform(-2.0, 2.0, 10_000),
+        np.arange(-5.0, 5.5, 0.5), [integral, -integral, 3e38, -3e38, 1e-30, -1e-30],
+        np.nextafter(np.float32([1.0, -1.0, integral, -integral]), np.float32(0.0))]
+    ).astype(np.float32)
+    floors = evaluate(arguments)[:, 4]
+    assert np.array_equal(floors, np.floor(arguments))        # -0.0 == 0.0: the sign may differ
+    assert np.isnan(evaluate(np.array([np.nan], dtype=np.float32))[0, 4])
