@@ -69,7 +69,8 @@ _OUTPUTS = {"torque": ("WMR_NWHEELS", names.WHEELS), "voltage": ("WMR_NWHEELS", 
             "tracking_error": ("WMR_NQE", names.TRACKING_ERROR)}
 #: Step input -> the C expression the typed step passes.
 _ARGUMENTS = {"parameters": "controller->parameters"}
-#: Step output -> where the typed step lets it write (others: result.<name>).
+#: Step output -> where the typed step lets it write (others: output-><name>, the
+#: caller's struct itself: every exit either fills it whole or zeroes it as a fault).
 _RESULTS = {"state_next": "state_next", "saturated": "&saturated"}
 
 
@@ -323,8 +324,8 @@ def controller_files(kind: str, precision: Precision) -> dict[str, str]:
         "gamma_parameters": [f"parameters[{enum_name('WMR_CONTROLLER_PARAMETER', name)}]"
                              for name in text.gamma_parameters] or ["0", "0"],
         "arguments": [_ARGUMENTS.get(name, name) for name in _INPUTS],
-        "results": [_RESULTS.get(name, f"result.{name}") for name in functions.STEP_OUTPUTS],
-        "output_sum": _output_values("result."),
+        "results": [_RESULTS.get(name, f"output->{name}") for name in functions.STEP_OUTPUTS],
+        "output_sum": _output_values("output->"),
         "outputs_finite": [f"isfinite({v})" for v in _output_values("result->")],
     }
     return {f"wmr_{kind}_controller{suffix}": _file(

@@ -106,7 +106,6 @@ wmr_status wmr_pi_controller_step(wmr_pi_controller *controller,
 {
     wmr_real state[WMR_NZ], state_next[WMR_NZ], saturated = 0, sum;
     uint32_t checksum;
-    wmr_controller_output result;
     const wmr_real *arg[wmr_pi_step_SZ_ARG];
     wmr_real *res[wmr_pi_step_SZ_RES];
     int iw[wmr_pi_step_SZ_IW + 1];
@@ -139,12 +138,12 @@ wmr_status wmr_pi_controller_step(wmr_pi_controller *controller,
     arg[2] = reference;
     arg[3] = state;
     arg[4] = controller->parameters;
-    res[0] = result.torque;
-    res[1] = result.voltage;
+    res[0] = output->torque;
+    res[1] = output->voltage;
     res[2] = state_next;
-    res[3] = result.surface;
-    res[4] = result.velocity_error;
-    res[5] = result.tracking_error;
+    res[3] = output->surface;
+    res[4] = output->velocity_error;
+    res[5] = output->tracking_error;
     res[6] = &saturated;
     if (wmr_pi_step(arg, res, iw, w, 0) != 0) {
         return wmr_pi_fault(output, WMR_STATUS_BAD_OUTPUT);
@@ -153,32 +152,31 @@ wmr_status wmr_pi_controller_step(wmr_pi_controller *controller,
      * sum - sum is 0 when every output is finite, NaN when one is NaN or Inf
      * (or when finite outputs overflow the sum: then the element test decides),
      * so a good sample pays one sum. */
-    sum = result.torque[0]
-          + result.torque[1]
-          + result.voltage[0]
-          + result.voltage[1]
+    sum = output->torque[0]
+          + output->torque[1]
+          + output->voltage[0]
+          + output->voltage[1]
           + state_next[WMR_CONTROLLER_STATE_INTEGRAL_V]
           + state_next[WMR_CONTROLLER_STATE_INTEGRAL_W]
           + state_next[WMR_CONTROLLER_STATE_GAMMA_1]
           + state_next[WMR_CONTROLLER_STATE_GAMMA_2]
-          + result.surface[0]
-          + result.surface[1]
-          + result.velocity_error[0]
-          + result.velocity_error[1]
-          + result.tracking_error[0]
-          + result.tracking_error[1]
-          + result.tracking_error[2]
+          + output->surface[0]
+          + output->surface[1]
+          + output->velocity_error[0]
+          + output->velocity_error[1]
+          + output->tracking_error[0]
+          + output->tracking_error[1]
+          + output->tracking_error[2]
           + saturated;
-    if (!(sum - sum == 0) && !wmr_pi_outputs_finite(&result, state_next, saturated)) {
+    if (!(sum - sum == 0) && !wmr_pi_outputs_finite(output, state_next, saturated)) {
         return wmr_pi_fault(output, WMR_STATUS_BAD_OUTPUT);
     }
-    result.saturated = saturated > 0 ? 1 : 0;
+    output->saturated = saturated > 0 ? 1 : 0;
     /* The copy this step validated (unchanged, or changed and classified valid). */
     controller->parameters_checksum = checksum;
     controller->integral_v = state_next[WMR_CONTROLLER_STATE_INTEGRAL_V];
     controller->integral_w = state_next[WMR_CONTROLLER_STATE_INTEGRAL_W];
     controller->gamma_1 = state_next[WMR_CONTROLLER_STATE_GAMMA_1];
     controller->gamma_2 = state_next[WMR_CONTROLLER_STATE_GAMMA_2];
-    *output = result;
     return WMR_STATUS_OK;
 }
