@@ -24,6 +24,9 @@ the sampled robots, disturbances and starts of ``wmr-asmc sweep``:
   work (one law evaluation per control period instead of four per step),
   so its run-periods/s are printed beside, not as a ratio of like for like.
 
+The numpy peer and the sweep are timed in turn, three times each, and the
+ratio is of their medians, so a drift of the host's speed moves both alike.
+
 The peers are checked before they are timed as peers: their trajectories
 (pose, velocity, Gamma_hat every second) and metrics agree with
 ``sim.simulate`` (maximum absolute and relative differences are printed; the
@@ -40,9 +43,11 @@ the result ``peers``.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -110,6 +115,8 @@ def _control_peer(config, seconds: float) -> float:
 
 #: Timed runs of the project's simulate and of the plain-Python loop (median).
 REPEATS = 5
+#: Alternating timings of the campaign peer and of the sweep (median of each).
+CAMPAIGN_REPEATS = 3
 
 
 def _median_timed(function, *arguments):
@@ -150,7 +157,19 @@ def single_run(config, control_seconds: float) -> dict:
 def campaign(base, runs: int, duration: float) -> dict:
     config = base.with_values(scenario={"duration": duration})
     configs = numpy_runs.campaign_configs(config, runs)
-    vectorised, (_, kept, peer_metrics) = timed(numpy_runs.rollout, configs)
+    # The peer and the sweep alternate, CAMPAIGN_REPEATS times each, and each
+    # keeps its median: a drift of the host's speed (which moves one timing of
+    # seconds by a fifth here) then moves both alike.
+    numpy_seconds, sweep_seconds = [], []
+    with _sweep_command(runs, duration) as sweep:
+        for repeat in range(CAMPAIGN_REPEATS):
+            seconds, peer = timed(numpy_runs.rollout, configs)
+            numpy_seconds.append(seconds)
+            if repeat == 0:
+                _, kept, peer_metrics = peer
+            del peer
+            sweep_seconds.append(sweep())
+    vectorised, sweep_wall = statistics.median(numpy_seconds), statistics.median(sweep_seconds)
     simulate(configs[0])
     begin = time.perf_counter()
     trajectories, relative = [], []
@@ -163,11 +182,11 @@ def campaign(base, runs: int, duration: float) -> dict:
     per_run = time.perf_counter() - begin
     agreeing = [t for t in trajectories if t <= AGREEMENT]
     periods = runs * int(round(duration / config.sim.dt))
-    sweep_wall = _sweep(runs, duration)
     return {"runs": runs, "duration": duration, "run_periods": periods,
             "seconds": {"numpy_runs": vectorised, "simulate_per_run": per_run,
                         "sweep_workers_1": sweep_wall},
             "sweep_run_periods": len(kinds.NAMES) * periods,
+            "repeats": {"numpy_runs": numpy_seconds, "sweep_workers_1": sweep_seconds},
             "agreement": {"numpy_runs_trajectory": max(agreeing or [math.nan]),
                           "numpy_runs_metrics_relative": max(
                               [r for r, t in zip(relative, trajectories) if t <= AGREEMENT]
@@ -178,8 +197,10 @@ def campaign(base, runs: int, duration: float) -> dict:
                                  if t > AGREEMENT}}
 
 
-def _sweep(runs: int, duration: float) -> float:
-    """Wall seconds of ``wmr-asmc sweep --workers 1`` (a fresh process) on the paper campaign."""
+@contextlib.contextmanager
+def _sweep_command(runs: int, duration: float):
+    """A function giving the wall seconds of one ``wmr-asmc sweep --workers 1``
+    (a fresh process) on the paper campaign; one untimed 1-run sweep first."""
     text = (ROOT / "bench" / "sweep_eight_paper.toml").read_text()
     text = text.replace("duration = 60.0", f"duration = {duration!r}")
     with tempfile.TemporaryDirectory() as folder:
@@ -189,9 +210,13 @@ def _sweep(runs: int, duration: float) -> float:
                    str(runs), "--workers", "1", "--out", str(Path(folder) / "out"), "--quiet"]
         warm = [*command[:7], "1", *command[8:11], str(Path(folder) / "warm"), "--quiet"]
         subprocess.run(warm, cwd=ROOT, check=True, capture_output=True)
-        begin = time.perf_counter()
-        subprocess.run(command, cwd=ROOT, check=True, capture_output=True)
-        return time.perf_counter() - begin
+
+        def once() -> float:
+            shutil.rmtree(Path(folder) / "out", ignore_errors=True)
+            begin = time.perf_counter()
+            subprocess.run(command, cwd=ROOT, check=True, capture_output=True)
+            return time.perf_counter() - begin
+        yield once
 
 
 def ratios(single: dict, many: dict) -> dict:
