@@ -34,6 +34,14 @@ from python_loop import ADAPTIVE, accelerations, errors, finished, reference_eig
 __all__ = ["campaign_configs", "stack", "rollout"]
 
 
+
+def _wrapped(angle: np.ndarray) -> np.ndarray:
+    """theta_e wrapped to (-pi, pi] by model/tracking.py's formula, run by run."""
+    turned = angle + 2 * np.pi * np.floor((np.pi - angle) * (1 / (2 * np.pi)))
+    turned = np.where(turned > np.pi, turned - 2 * np.pi, turned)
+    return np.where(turned <= -np.pi, turned + 2 * np.pi, turned)
+
+
 def campaign_configs(config, runs: int, seed: int = 0, controller: str = "asmc") -> list:
     """The configs of ``runs`` campaign runs (sampled robot, disturbance, start),
     continuous mode and no noise, as the peer simulates them."""
@@ -131,7 +139,7 @@ def rollout(configs, duration=None):
         start = reference_eight(t)
         k1, out = _rates(g, p, state, t, start)
         x_e, y_e = out[8], out[9]
-        theta_e = np.arctan2(np.sin(out[10]), np.cos(out[10]))
+        theta_e = _wrapped(out[10])
         norm = np.sqrt(x_e * x_e + y_e * y_e + theta_e * theta_e)
         sums["x_e"] += np.abs(x_e)
         sums["y_e"] += np.abs(y_e)

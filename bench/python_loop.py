@@ -153,6 +153,17 @@ def rates(g, p, state, t, reference):
     return (math.cos(theta) * v, math.sin(theta) * v, w, v_dot, w_dot, *out[4:8]), out
 
 
+def _wrapped(angle):
+    """theta_e wrapped to (-pi, pi] by model/tracking.py's formula: a floor, then
+    a turn back where rounding left it outside."""
+    turned = angle + 2 * math.pi * math.floor((math.pi - angle) * (1 / (2 * math.pi)))
+    if turned > math.pi:
+        return turned - 2 * math.pi
+    if turned <= -math.pi:
+        return turned + 2 * math.pi
+    return turned
+
+
 def rollout(config, duration=None):
     """(final joint state, joint states at every 1000th step, metrics) of one run."""
     from numpy_baseline import from_config  # here: numpy_baseline takes its reference from us
@@ -174,7 +185,7 @@ def rollout(config, duration=None):
         start = reference_eight(t)
         k1, out = rates(g, p, state, t, start)
         x_e, y_e = out[8], out[9]
-        theta_e = math.atan2(math.sin(out[10]), math.cos(out[10]))
+        theta_e = _wrapped(out[10])
         norm = math.sqrt(x_e * x_e + y_e * y_e + theta_e * theta_e)
         sums["x_e"] += abs(x_e)
         sums["y_e"] += abs(y_e)

@@ -27,7 +27,7 @@ extern "C" {
  * Recompute it from a generated tree with
  *   python -c "from wmr_asmc.codegen import model_hash, tree; print(model_hash.model_hash_of_tree(tree.GENERATED))"
  */
-#define WMR_ASMC_MODEL_HASH "d8ebb7c78b01b31c71af4e88de37135caf7144accb5334e035f795fbefc7e9a1"
+#define WMR_ASMC_MODEL_HASH "13988943804ded6bef5f23d517e48a9aaac32d5be04048d3934c564b4fa4373a"
 
 #ifdef __cplusplus
 } /* extern "C" */

@@ -11,14 +11,17 @@ __all__ = ["tracking_error", "error_dynamics", "error_dynamics_closed_form", "wr
 
 
 def wrap_angle(angle):
-    """Angle wrapped to (-pi, pi]: angle + 2 pi floor((pi - angle) / (2 pi)) [rad].
+    """Angle wrapped to (-pi, pi] [rad]: angle + 2 pi floor((pi - angle) / (2 pi)),
+    then one turn back where the rounding of the quotient left it above pi or
+    at or below -pi (pi: the nearest value of the precision).
 
-    An angle already in (-pi, pi] comes back as itself (the floor is 0), and
-    the generated step pays one multiplication and one floor, where the
-    atan2(sin, cos) round trip cost three library calls and moved the last
-    bits.  Within an ulp of -pi the rounding of the quotient decides the side.
+    An angle inside (-pi, pi], but for a few ulps next to -pi, comes back as
+    itself (the floor is 0); no trigonometric call, so the float step wraps
+    with a floor and two comparisons.
     """
-    return angle + 2 * ca.pi * ca.floor((ca.pi - angle) * (1 / (2 * ca.pi)))
+    turned = angle + 2 * ca.pi * ca.floor((ca.pi - angle) * (1 / (2 * ca.pi)))
+    turned = ca.if_else(turned > ca.pi, turned - 2 * ca.pi, turned)
+    return ca.if_else(turned <= -ca.pi, turned + 2 * ca.pi, turned)
 
 
 def tracking_error(pose: ca.SX, reference_pose: ca.SX) -> ca.SX:

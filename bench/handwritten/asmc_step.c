@@ -6,7 +6,7 @@
  * its robust modifications (sigma, e-modification, dead zone, projection:
  * each off at 0, all off = (30)), closed-form E^-1 (11), motor inverse (48),
  * voltage limit, anti-windup, integral and Gamma_hat bounds, theta_e wrapped
- * by atan2.  Written the way a careful engineer would: every sine and cosine
+ * to (-pi, pi] by a floor (model/tracking.py's formula).  Written the way a careful engineer would: every sine and cosine
  * once, E^-1 in closed form, the modifications as one branch-free formula
  * (the generated step, too, pays for all of them every call).
  * Compile with -DWMR_REAL=double or float (float uses the f math functions). */
@@ -17,14 +17,29 @@
 #if WMR_HANDWRITTEN_FLOAT
 #define SIN sinf
 #define COS cosf
-#define ATAN2 atan2f
+#define FLOOR floorf
 #define FABS fabsf
+#define PI 3.14159265358979323846f
 #else
 #define SIN sin
 #define COS cos
-#define ATAN2 atan2
+#define FLOOR floor
 #define FABS fabs
+#define PI 3.14159265358979323846
 #endif
+
+/* angle + 2 pi floor((pi - angle) / (2 pi)), a turn back where rounding left it
+ * outside (-pi, pi]. */
+static real wrap(real angle)
+{
+    real turned = angle + 2 * PI * FLOOR((PI - angle) * (1 / (2 * PI)));
+    if (turned > PI) {
+        turned -= 2 * PI;
+    } else if (turned <= -PI) {
+        turned += 2 * PI;
+    }
+    return turned;
+}
 
 static real clip(real value, real low, real high)
 {
@@ -125,7 +140,7 @@ int handwritten_asmc_step(const real pose[3], const real velocity[2], const real
     velocity_error[1] = e_w;
     tracking_error[0] = x_e;
     tracking_error[1] = y_e;
-    tracking_error[2] = ATAN2(se, ce);
+    tracking_error[2] = wrap(theta_e);
     *saturated = limited ? 1 : 0;
     return 0;
 }

@@ -2,6 +2,20 @@
 
 #include <math.h>
 
+/* theta_e wrapped to (-pi, pi] as model/tracking.py does: a floor, then a
+ * turn back where rounding left it outside. */
+static float wrap(float angle)
+{
+    const float pi = 3.14159265358979323846f;
+    float turned = angle + 2.0f * pi * floorf((pi - angle) * (1.0f / (2.0f * pi)));
+    if (turned > pi) {
+        turned -= 2.0f * pi;
+    } else if (turned <= -pi) {
+        turned += 2.0f * pi;
+    }
+    return turned;
+}
+
 static float sat(float s, float eps)
 {
     const float x = s / eps;
@@ -127,6 +141,6 @@ void hw_asmc_step(const float pose[HW_POSE], const float velocity[HW_VELOCITY],
     out->velocity_error[1] = e_w;
     out->tracking_error[0] = x_e;
     out->tracking_error[1] = y_e;
-    out->tracking_error[2] = atan2f(se, ce);
+    out->tracking_error[2] = wrap(theta_e);
     out->saturated = saturated ? 1.0f : 0.0f;
 }
