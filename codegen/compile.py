@@ -23,7 +23,10 @@ __all__ = ["STRICT", "SANITIZERS", "ARM_FLAGS", "CHECK_PROGRAMS", "KINDS_SOURCE"
 
 STRICT = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-Wmissing-prototypes",
           "-Wstrict-prototypes"]
-SANITIZERS = ["-O1", "-g", "-fno-omit-frame-pointer", "-fsanitize=address,undefined",
+# float-cast-overflow: gcc's "undefined" leaves out a float-to-int conversion
+# out of range, which the float build's own math must never make.
+SANITIZERS = ["-O1", "-g", "-fno-omit-frame-pointer",
+              "-fsanitize=address,undefined,float-cast-overflow",
               "-fno-sanitize-recover=all"]
 #: Cortex-M4F with its single-precision FPU, hard-float ABI.
 ARM_FLAGS = ["-mcpu=cortex-m4", "-mthumb", "-mfpu=fpv4-sp-d16", "-mfloat-abi=hard"]

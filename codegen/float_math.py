@@ -29,8 +29,11 @@ Beyond :data:`FAST_LIMIT` [rad] (652 turns) the result is libm's ``sinf`` or
 ``cosf`` of x, so every float keeps libm's accuracy there.  Inside, the
 error is below :data:`ABSOLUTE_ERROR` (``tests/codegen/test_float_math.py``
 measures it against numpy's double sine and cosine).
-``-ffast-math`` may merge the three parts of pi/2 into one, which costs
-accuracy as |x| grows.
+Under ``-ffast-math`` (``__FAST_MATH__``) the sine and cosine are libm's:
+reassociation would merge the three parts of pi/2 into one, and the error
+near |x| = FAST_LIMIT would grow past 1e-4.  sin(-x) = -sin(x) holds to the
+error bound, not bit for bit (k is rounded half up), and sin(-0) is +0
+(libm: -0): r + r z P(z) adds zeros of opposite signs there.
 """
 
 from __future__ import annotations
@@ -82,13 +85,16 @@ def _parts() -> tuple[float, float, float]:
     """pi/2 = first + second + third, the first two with _PART_BITS significant bits."""
     parts, rest = [], math.pi / 2
     for bits in _PART_BITS:
+        # Rounded down, so every part is positive (Cephes' own split).
         scale = 2.0 ** (bits - 1 - math.floor(math.log2(abs(rest))))
-        part = round(rest * scale) / scale
+        part = math.floor(rest * scale) / scale
         if _significant_bits(part) > bits:
             raise ValueError(f"codegen.float_math: part {part!r} has more than {bits} bits")
         parts.append(part)
         rest -= part
     parts.append(FLOAT.rounded(rest))
+    if min(parts) <= 0:
+        raise ValueError(f"codegen.float_math: the parts of pi/2 {parts} must be positive")
     largest_k = _largest_quadrant()
     if BIAS % 4 or BIAS <= largest_k:
         raise ValueError(f"codegen.float_math: BIAS {BIAS} must be a multiple of 4 above {largest_k}")

@@ -16,7 +16,7 @@ Layout (documented in generated/README.md, which is generated too)::
         wmr_<kind>_controller.c/.h   typed API of each controller kind of model/kinds.py
         wmr_kinds.c/.h        the kinds table: each kind's period, step, metrics and
                               typed API by row (codegen/kinds.py)
-      float/wmr_float_math.h  the float build's own sin and cos (codegen/float_math.py)
+      float/wmr_float_math.h  the float build's own sin, cos and floor (codegen/float_math.py)
 
 The comparison follows SymForce's ``compare_or_update_directory``: the file
 lists and every file's bytes must match, and a difference is printed as a

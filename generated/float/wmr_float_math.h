@@ -28,6 +28,19 @@ extern "C" {
 #define WMR_FLOAT_MATH_LIKELY(condition) (condition)
 #endif
 
+#if defined(__FAST_MATH__)
+/* -ffast-math may reassociate the reduction below, merging the three parts
+ * of pi/2 into one (an error of 1e-4 near |x| = 4096): libm's instead. */
+static inline float wmr_sinf(float x)
+{
+    return sinf(x);
+}
+
+static inline float wmr_cosf(float x)
+{
+    return cosf(x);
+}
+#else
 /* sin x (sine != 0) or cos x (sine == 0) for |x| <= 4096 rad:
  * quadrant k = round(x 2/pi), |k| <= 2608 < 2^12, so k times each of the
  * first two parts of pi/2 is exact; r = x - k pi/2 in three parts; Cephes'
@@ -44,7 +57,7 @@ static inline float wmr_float_sine_or_cosine(float x, int sine)
     biased = (int32_t)(x * 0.6366197466850281f + 4096.5f);
     k = (float)biased - 4096.0f;
     quadrant = (uint32_t)biased + (sine ? 0u : 1u);   /* cos x = sin(x + pi/2); 4096 = 0 mod 4 */
-    r = ((x - k * 1.5703125f) - k * 0.0004838705062866211f) - k * -4.371138828673793e-08f;
+    r = ((x - k * 1.5703125f) - k * 0.0004837512969970703f) - k * 7.549790126404332e-08f;
     /* Never active for |x| <= 4096 (|r| <= pi/4 to rounding); it bounds
      * the polynomials for a static analyser, which does not follow the
      * correlation of k with x. */
@@ -70,6 +83,7 @@ static inline float wmr_cosf(float x)
     float value = wmr_float_sine_or_cosine(x, 0);
     return WMR_FLOAT_MATH_LIKELY(fabsf(x) <= 4096.0f) ? value : cosf(x);
 }
+#endif
 
 /* floor x, as C99's except that a zero result is +0 (C99: -0 for x = -0):
  * truncation toward zero below 2^23 (from there every float is an

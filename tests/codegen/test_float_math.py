@@ -5,8 +5,11 @@ multiple of pi/2 there (where a reduction loses most), small ones, the limit
 itself, and beyond it, where libm's value must come back bit for bit.  The
 reference is numpy's float64 sin/cos of the same float32 argument, an
 independent path from both the polynomials and newlib/glibc's float libm.
-The program is built with the sanitizers, so a conversion out of range (or
-any other undefined behaviour) in the header fails the test too.
+The program is built with the sanitizers (float-cast-overflow included), so a
+conversion out of range (or any other undefined behaviour) in the header
+fails the test too; a copy of the header without the argument's clamp shows
+that the sanitizer does see one.  A build with -ffast-math must hold the same
+bound (it takes libm's sine and cosine).
 """
 
 from __future__ import annotations
@@ -18,20 +21,23 @@ import pytest
 
 from wmr_asmc.codegen import compile as build
 from wmr_asmc.codegen import float_math
+from wmr_asmc.codegen.precision import FLOAT
 
 MAIN = build.CHECK_PROGRAMS / "check_float_math.c"
 
 
-@pytest.fixture(scope="module")
-def evaluate(tmp_path_factory):
-    program = build.compile_program(MAIN, [], tmp_path_factory.mktemp("float_math") / "check",
-                                    "float", sanitize=True)
-
+def _runner(program):
     def run(arguments: np.ndarray) -> np.ndarray:
         done = subprocess.run([str(program)], input=arguments.astype("<f4").tobytes(),
                               capture_output=True, check=True)
         return np.frombuffer(done.stdout, dtype="<f4").reshape(-1, 5)
     return run
+
+
+@pytest.fixture(scope="module")
+def evaluate(tmp_path_factory):
+    return _runner(build.compile_program(
+        MAIN, [], tmp_path_factory.mktemp("float_math") / "check", "float", sanitize=True))
 
 
 def _inside() -> np.ndarray:
@@ -50,15 +56,41 @@ def _inside() -> np.ndarray:
     return arguments.astype(np.float32)
 
 
-def test_float_math_sine_and_cosine_within_stated_error(evaluate):
+def test_float_math_libm_holds_the_same_bound(evaluate):
+    arguments = _inside()
+    exact = arguments.astype(np.float64)
+    libm = np.abs(evaluate(arguments)[:, 2:4].astype(np.float64)
+                  - np.column_stack([np.sin(exact), np.cos(exact)]))
+    assert libm.max() <= float_math.ABSOLUTE_ERROR      # the bound is libm's own class
+
+
+@pytest.mark.parametrize("flags", [(), ("-ffast-math",)], ids=["strict", "fast-math"])
+def test_float_math_sine_and_cosine_within_stated_error(flags, tmp_path):
+    evaluate = _runner(build.compile_program(MAIN, [], tmp_path / "check", "float",
+                                             sanitize=True, extra=flags))
     arguments = _inside()
     values = evaluate(arguments).astype(np.float64)
     exact = arguments.astype(np.float64)
     errors = np.abs(values[:, :2] - np.column_stack([np.sin(exact), np.cos(exact)]))
     assert errors.max() <= float_math.ABSOLUTE_ERROR, \
         f"largest error {errors.max():.3g} at x = {arguments[errors.max(axis=1).argmax()]!r}"
-    libm = np.abs(values[:, 2:4] - np.column_stack([np.sin(exact), np.cos(exact)]))
-    assert libm.max() <= float_math.ABSOLUTE_ERROR      # the bound is libm's own class
+
+
+def test_float_math_of_a_zero_is_zero_and_one(evaluate):
+    values = evaluate(np.array([-0.0, 0.0], dtype=np.float32))
+    assert values[:, 0].tolist() == [0.0, 0.0] and values[:, 1].tolist() == [1.0, 1.0]
+
+
+def test_float_math_sanitizer_sees_an_unclamped_conversion(tmp_path):
+    header = (build.GENERATED / "float" / float_math.HEADER).read_text()
+    clamp = f"    x = fabsf(x) <= {FLOAT.literal(float_math.FAST_LIMIT)} ? x : {FLOAT.literal(0.0)};\n"
+    assert header.count(clamp) == 1
+    (tmp_path / float_math.HEADER).write_text(header.replace(clamp, ""))
+    program = build.compile_program(MAIN, [], tmp_path / "check", "float", sanitize=True,
+                                    extra=(f"-I{tmp_path}",))
+    done = subprocess.run([str(program)], input=np.float32(1e30).tobytes(), capture_output=True)
+    assert done.returncode != 0 and b"outside the range of representable values" in done.stderr, \
+        done.stderr
 
 
 def test_float_math_beyond_limit_is_libm_bit_for_bit(evaluate):
