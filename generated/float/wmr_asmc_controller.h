@@ -86,7 +86,9 @@ wmr_status wmr_asmc_controller_reset(wmr_asmc_controller *controller);
 /* One controller sample from the measured pose [m, m, rad], the measured
  * velocity [m/s, rad/s] and the reference sample (WMR_REFERENCE_* order).
  * WMR_STATUS_OK: output filled, state advanced by T_s.  Otherwise: output
- * zero, state unchanged. */
+ * zero, state unchanged.  The step writes *output as it goes (a fault then
+ * zeroes it), so read it after the call returns (not from an interrupt
+ * during it), and let it overlap none of the inputs. */
 wmr_status wmr_asmc_controller_step(wmr_asmc_controller *controller,
             const wmr_real pose[WMR_NPOSE],
             const wmr_real velocity[WMR_NVELOCITY],
