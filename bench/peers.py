@@ -158,8 +158,7 @@ def campaign(base, runs: int, duration: float) -> dict:
     config = base.with_values(scenario={"duration": duration})
     configs = numpy_runs.campaign_configs(config, runs)
     # The peer and the sweep alternate, CAMPAIGN_REPEATS times each, and each
-    # keeps its median: a drift of the host's speed (which moves one timing of
-    # seconds by a fifth here) then moves both alike.
+    # keeps its median: a drift of a shared host's speed then moves both alike.
     numpy_seconds, sweep_seconds = [], []
     with _sweep_command(runs, duration) as sweep:
         for repeat in range(CAMPAIGN_REPEATS):

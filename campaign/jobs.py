@@ -36,10 +36,10 @@ __all__ = ["COLUMNS", "run_batch", "run_campaign", "iterate_campaign", "WINDOW_P
 COLUMNS = SAMPLED_COLUMNS + ["controller"] + simulators.METRIC_COLUMNS
 #: Batches in flight per worker (bounds memory; keeps every worker busy).
 WINDOW_PER_WORKER = 4
-#: Each batch is one C simulator process, whose start and first runs cost about
-#: 6 ms more than the same runs inside a longer batch (measured): about 4 % of
-#: a 100-run batch of 2 s runs (17 % at 25 runs).  A 1000-run campaign on one
-#: worker still has ten steps of progress.
+#: Each batch is one C simulator process, whose start and first runs cost
+#: milliseconds more than the same runs inside a longer batch: large enough
+#: batches keep that a few percent of a campaign of short runs, and a
+#: 1000-run campaign on one worker still has ten steps of progress.
 _LARGEST_BATCH = 100
 
 
