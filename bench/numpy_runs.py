@@ -34,7 +34,6 @@ from python_loop import ADAPTIVE, accelerations, errors, finished, reference_eig
 __all__ = ["campaign_configs", "stack", "rollout"]
 
 
-
 def _wrapped(angle: np.ndarray) -> np.ndarray:
     """theta_e wrapped to (-pi, pi] by model/tracking.py's formula, run by run."""
     turned = angle + 2 * np.pi * np.floor((np.pi - angle) * (1 / (2 * np.pi)))

@@ -6,9 +6,10 @@
  * its robust modifications (sigma, e-modification, dead zone, projection:
  * each off at 0, all off = (30)), closed-form E^-1 (11), motor inverse (48),
  * voltage limit, anti-windup, integral and Gamma_hat bounds, theta_e wrapped
- * to (-pi, pi] by a floor (model/tracking.py's formula).  Written the way a careful engineer would: every sine and cosine
- * once, E^-1 in closed form, the modifications as one branch-free formula
- * (the generated step, too, pays for all of them every call).
+ * to (-pi, pi] by a floor (model/tracking.py's formula).  Written the way a
+ * careful engineer would: every sine and cosine once, E^-1 in closed form,
+ * the modifications as one branch-free formula (the generated step, too,
+ * pays for all of them every call).
  * Compile with -DWMR_REAL=double or float (float uses the f math functions). */
 #include <math.h>
 
