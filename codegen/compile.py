@@ -9,6 +9,8 @@ float -> double conversion is an error, not a silent slowdown).
 
 from __future__ import annotations
 
+import concurrent.futures
+import os
 import subprocess
 from pathlib import Path
 
@@ -76,17 +78,18 @@ def compile_program(main: Path, sources: list[Path], output: Path, precision: st
 
 def compile_objects(sources: list[Path], folder: Path, precision: str,
                     compiler: str = "gcc", extra: tuple[str, ...] = ()) -> list[Path]:
-    """Compile each source to an object in ``folder`` (-O2, strict flags)."""
-    objects = []
-    for source in sources:
+    """Compile each source to an object in ``folder`` (-O2, strict flags), in
+    the order of ``sources``; the compilers run side by side, one per core."""
+    def one(source: Path) -> Path:
         target = Path(folder) / (source.stem + ".o")
         command = [compiler, *STRICT, *_precision_flags(precision), "-O2", *extra,
                    "-c", str(source), "-o", str(target)]
         done = subprocess.run(command, capture_output=True, text=True)
         if done.returncode != 0:
             raise subprocess.CalledProcessError(done.returncode, command, done.stdout, done.stderr)
-        objects.append(target)
-    return objects
+        return target
+    with concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+        return list(pool.map(one, sources))
 
 
 def undefined_symbols(objects: list[Path], nm: str = "nm") -> set[str]:

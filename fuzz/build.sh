@@ -12,6 +12,8 @@ out=${1:-build/fuzz}
 shift || true
 mkdir -p "$out"
 built=()
+compilers=()
+# One clang per precision, side by side (one core each); any failure fails the build.
 for precision in ${WMR_FUZZ_PRECISIONS:-double float}; do
   case $precision in
     double|float) ;;
@@ -21,7 +23,13 @@ for precision in ${WMR_FUZZ_PRECISIONS:-double float}; do
   clang -std=c99 -Wall -Wextra -Werror -g -O1 \
     -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all "$@" \
     -DWMR_REAL=$precision -I"$dir" fuzz/fuzz_controller.c \
-    "$dir"/wmr_*.c -lm -o "$out/fuzz_controller_$precision"
+    "$dir"/wmr_*.c -lm -o "$out/fuzz_controller_$precision" &
+  compilers+=($!)
   built+=("$out/fuzz_controller_$precision")
 done
+status=0
+for compiler in "${compilers[@]}"; do
+  wait "$compiler" || status=$?
+done
+[ "$status" -eq 0 ] || exit "$status"
 echo "${built[*]}"

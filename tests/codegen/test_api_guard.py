@@ -7,6 +7,7 @@ API per line; its answers are compared with the Python guard sim/safe_step.py
 
 from __future__ import annotations
 
+import concurrent.futures
 import shutil
 import struct
 import subprocess
@@ -45,8 +46,13 @@ def build(precision: str, out: Path, sanitize: bool = False) -> Path:
 @pytest.fixture(scope="module")
 def harnesses(tmp_path_factory):
     out = tmp_path_factory.mktemp("c_api")
-    return {"double": build("double", out), "float": build("float", out),
-            "double_san": build("double", out, sanitize=True)}
+    builds = {"double": ("double", False), "float": ("float", False),
+              "double_san": ("double", True)}
+    # The three compilers run side by side (each a separate process).
+    with concurrent.futures.ThreadPoolExecutor(max_workers=len(builds)) as pool:
+        futures = {name: pool.submit(build, precision, out, sanitize=sanitize)
+                   for name, (precision, sanitize) in builds.items()}
+        return {name: future.result() for name, future in futures.items()}
 
 
 def line(kind: str, inputs: dict, init_parameters=None, init_gamma=(3.0, 4.0)) -> str:
