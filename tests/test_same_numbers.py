@@ -7,7 +7,8 @@ and metrics Functions.  What must hold, and why where it is not the bits:
 * simulate CSVs (line, eight, payload, both controllers): bit-identical
   (sha256 of the file) once theta_e is wrapped as it was then: the law now
   wraps the measured theta_r - theta by theta_e + 2 pi floor((pi - theta_e)
-  / (2 pi)), where it took atan2(sin, cos).  The test takes theta_r from the
+  / (2 pi)) and a turn back where rounding left it outside (-pi, pi], where
+  it took atan2(sin, cos).  The test takes theta_r from the
   model's reference Function (the value the law saw, before the CSV made it
   continuous) and theta from the CSV, and applies atan2(sin, cos) with the
   same libm (Python's math); the two wraps differ by a few ulps of the
@@ -25,10 +26,10 @@ and metrics Functions.  What must hold, and why where it is not the bits:
   absolute).  They were numpy means (pairwise summation) of theta_e wrapped
   by mod(theta_e + pi, 2 pi) - pi; they are now the running sums of
   wmr_metrics_update, which the C simulator, the campaign and the firmware
-  share, over theta_e wrapped by atan2(sin, cos).  The mod form carries an
-  absolute error of up to ulp(pi) = 4.4e-16, which dominates for the small
-  final errors (7.3e-13 relative on the eight's final error, 1e-4 rad); the
-  sums differ by a few ulps over 60,001 terms.
+  share, over theta_e wrapped as the law wraps it (model/tracking.py).  The
+  mod form carries an absolute error of up to ulp(pi) = 4.4e-16, which
+  dominates for the small final errors (7.3e-13 relative on the eight's
+  final error, 1e-4 rad); the sums differ by a few ulps over 60,001 terms.
 """
 
 from __future__ import annotations
