@@ -43,13 +43,9 @@ import math
 from .precision import FLOAT, Precision
 from .render import banner, render
 
-__all__ = ["HEADER", "FUNCTIONS", "ABSOLUTE_ERROR", "FAST_LIMIT", "REDUCED_BOUND", "BIAS",
-           "PI_OVER_2_PARTS", "SINE", "COSINE", "header"]
+__all__ = ["ABSOLUTE_ERROR", "FAST_LIMIT", "REDUCED_BOUND", "BIAS", "PI_OVER_2_PARTS", "SINE",
+           "COSINE", "header"]
 
-#: The header the float sources include when they call one of :data:`FUNCTIONS`.
-HEADER = FLOAT.own_math_header
-#: C99 function -> the float build's own (everything else is libm's, codegen.emit.FLOAT_MATH).
-FUNCTIONS = FLOAT.own_math
 #: Stated bound of |wmr_sinf(x) - sin x| and |wmr_cosf(x) - cos x| for |x| <= FAST_LIMIT
 #: (sin x of the float x, exact); libm's own sinf/cosf hold it too.
 ABSOLUTE_ERROR = 1e-7
@@ -109,7 +105,8 @@ PI_OVER_2_PARTS = _parts()
 
 
 def header(precision: Precision = FLOAT) -> str:
-    """``wmr_float_math.h``: the banner, then the filled template."""
+    """:attr:`Precision.own_math_header` (the functions of :attr:`Precision.own_math`):
+    the banner, then the filled template."""
     literal = precision.literal
 
     def rounded(value: float) -> str:
@@ -126,6 +123,6 @@ def header(precision: Precision = FLOAT) -> str:
         "half": literal(0.5), "one": literal(1.0), "integral_from": literal(2.0 ** 23),
         "largest_quadrant": _largest_quadrant(),
     }
-    return banner(f"the float build's sin, cos and floor ({HEADER})",
+    return banner(f"the float build's sin, cos and floor ({precision.own_math_header})",
                   ["codegen/float_math.py (constants), template codegen/templates/float_math.h.j2"],
                   precision) + render("float_math.h.j2", **values)
