@@ -56,11 +56,15 @@ def _inside() -> np.ndarray:
     return arguments.astype(np.float32)
 
 
+def _errors(pairs: np.ndarray, arguments: np.ndarray) -> np.ndarray:
+    """|sine - sin x|, |cosine - cos x| per argument, against numpy's float64."""
+    exact = arguments.astype(np.float64)
+    return np.abs(pairs.astype(np.float64) - np.column_stack([np.sin(exact), np.cos(exact)]))
+
+
 def test_float_math_libm_holds_the_same_bound(evaluate):
     arguments = _inside()
-    exact = arguments.astype(np.float64)
-    libm = np.abs(evaluate(arguments)[:, 2:4].astype(np.float64)
-                  - np.column_stack([np.sin(exact), np.cos(exact)]))
+    libm = _errors(evaluate(arguments)[:, 2:4], arguments)
     assert libm.max() <= float_math.ABSOLUTE_ERROR      # the bound is libm's own class
 
 
@@ -69,9 +73,7 @@ def test_float_math_sine_and_cosine_within_stated_error(flags, tmp_path):
     evaluate = _runner(build.compile_program(MAIN, [], tmp_path / "check", "float",
                                              sanitize=True, extra=flags))
     arguments = _inside()
-    values = evaluate(arguments).astype(np.float64)
-    exact = arguments.astype(np.float64)
-    errors = np.abs(values[:, :2] - np.column_stack([np.sin(exact), np.cos(exact)]))
+    errors = _errors(evaluate(arguments)[:, :2], arguments)
     assert errors.max() <= float_math.ABSOLUTE_ERROR, \
         f"largest error {errors.max():.3g} at x = {arguments[errors.max(axis=1).argmax()]!r}"
 
@@ -82,10 +84,10 @@ def test_float_math_of_a_zero_is_zero_and_one(evaluate):
 
 
 def test_float_math_sanitizer_sees_an_unclamped_conversion(tmp_path):
-    header = (build.GENERATED / "float" / float_math.HEADER).read_text()
+    header = (build.GENERATED / "float" / FLOAT.own_math_header).read_text()
     clamp = f"    x = fabsf(x) <= {FLOAT.literal(float_math.FAST_LIMIT)} ? x : {FLOAT.literal(0.0)};\n"
     assert header.count(clamp) == 1
-    (tmp_path / float_math.HEADER).write_text(header.replace(clamp, ""))
+    (tmp_path / FLOAT.own_math_header).write_text(header.replace(clamp, ""))
     program = build.compile_program(MAIN, [], tmp_path / "check", "float", sanitize=True,
                                     extra=(f"-I{tmp_path}",))
     done = subprocess.run([str(program)], input=np.float32(1e30).tobytes(), capture_output=True)
