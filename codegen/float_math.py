@@ -16,9 +16,11 @@ reduction and one pair of polynomials:
 * r = x - k pi/2 in three parts (Cody and Waite): the first two have few
   enough significant bits (:data:`PI_OVER_2_PARTS`) that k times each is
   exact for |k| < 2^12, which covers |x| <= :data:`FAST_LIMIT`;
-* r clamped to +-:data:`REDUCED_BOUND`, never active for |x| <= FAST_LIMIT:
-  it bounds the polynomials for Frama-C EVA, whose intervals do not follow
-  the correlation of k with x;
+* r bounded by +-:data:`REDUCED_BOUND` for Frama-C EVA only (``__FRAMAC__``),
+  whose intervals do not follow the correlation of k with x: the bound holds
+  for every float (``codegen/c/check_float_reduction.c`` evaluates the
+  reduction on each), so the clamp never changes r and the compiled code
+  leaves it out;
 * sin r and cos r on [-pi/4, pi/4] by the minimax polynomials of Cephes'
   ``sinf``/``cosf`` (S. L. Moshier), then swapped and negated by quadrant.
 
@@ -51,7 +53,7 @@ __all__ = ["ABSOLUTE_ERROR", "FAST_LIMIT", "REDUCED_BOUND", "BIAS", "PI_OVER_2_P
 ABSOLUTE_ERROR = 1e-7
 #: Largest |x| [rad] the reduction handles; |k| <= FAST_LIMIT 2/pi + 1 < 2^12.
 FAST_LIMIT = 4096.0
-#: Clamp of the reduced argument [rad]: pi/4 and its rounding lie inside.
+#: Bound of the reduced argument [rad] the analyser's copy clamps to: pi/4 and its rounding lie inside.
 REDUCED_BOUND = 0.79
 #: Added to k before the conversion so the truncated number is positive; a multiple of 4.
 BIAS = 4096
@@ -115,7 +117,7 @@ def header(precision: Precision = FLOAT) -> str:
     values = {
         "fast_limit": literal(FAST_LIMIT), "fast_limit_text": f"{FAST_LIMIT:g}",
         "zero": literal(0.0), "bias": BIAS,
-        "reduced_bound": literal(REDUCED_BOUND),
+        "reduced_bound": literal(REDUCED_BOUND), "reduced_bound_text": f"{REDUCED_BOUND:g}",
         "bias_half": literal(BIAS + 0.5), "bias_float": literal(BIAS),
         "two_over_pi": rounded(2 / math.pi),
         "parts": [rounded(p) for p in PI_OVER_2_PARTS],

@@ -41,28 +41,41 @@ static inline float wmr_cosf(float x)
     return cosf(x);
 }
 #else
-/* sin x (sine != 0) or cos x (sine == 0) for |x| <= 4096 rad:
- * quadrant k = round(x 2/pi), |k| <= 2608 < 2^12, so k times each of the
- * first two parts of pi/2 is exact; r = x - k pi/2 in three parts; Cephes'
- * minimax polynomials on [-pi/4, pi/4]. */
-static inline float wmr_float_sine_or_cosine(float x, int sine)
+/* The reduction of x, |x| <= 4096 rad (0 beyond it): returns the
+ * quadrant k = round(x 2/pi) plus 4096, and *reduced = r = x - k pi/2 in three
+ * parts.  |k| <= 2608 < 2^12, so k times each of the first two
+ * parts of pi/2 is exact. */
+static inline int32_t wmr_float_reduce(float x, float *reduced)
 {
     int32_t biased;
-    uint32_t quadrant;
-    float k, r, z, s, c, v;
+    float k;
     /* 0 beyond the limit, where libm's value is taken instead: it keeps the
      * conversion below defined for every float, NaN and infinities included. */
     x = fabsf(x) <= 4096.0f ? x : 0.0f;
     /* Truncating a positive number rounds x 2/pi + 1/2 down: k + 4096. */
     biased = (int32_t)(x * 0.6366197466850281f + 4096.5f);
     k = (float)biased - 4096.0f;
-    quadrant = (uint32_t)biased + (sine ? 0u : 1u);   /* cos x = sin(x + pi/2); 4096 = 0 mod 4 */
-    r = ((x - k * 1.5703125f) - k * 0.0004837512969970703f) - k * 7.549790126404332e-08f;
-    /* Never active for |x| <= 4096 (|r| <= pi/4 to rounding); it bounds
-     * the polynomials for a static analyser, which does not follow the
-     * correlation of k with x. */
+    *reduced = ((x - k * 1.5703125f) - k * 0.0004837512969970703f) - k * 7.549790126404332e-08f;
+    return biased;
+}
+
+/* sin x (sine != 0) or cos x (sine == 0) for |x| <= 4096 rad: Cephes'
+ * minimax polynomials of r on [-pi/4, pi/4], swapped and negated by quadrant. */
+static inline float wmr_float_sine_or_cosine(float x, int sine)
+{
+    float r, z, s, c, v;
+    const uint32_t quadrant = (uint32_t)wmr_float_reduce(x, &r)
+                              + (sine ? 0u : 1u);   /* cos x = sin(x + pi/2); 4096 = 0 mod 4 */
+#if defined(__FRAMAC__)
+    /* The analyser's copy only.  Frama-C EVA's intervals do not follow the
+     * correlation of k with x, so without a bound on r the polynomials
+     * would look unbounded to it.  Every float x gives |r| < 0.79:
+     * codegen/c/check_float_reduction.c evaluates wmr_float_reduce on each
+     * one (tests/codegen/test_float_math.py), so this clamp never changes r,
+     * and the compiled code, without it, computes the values EVA analysed. */
     r = r > 0.79f ? 0.79f : r;
     r = r < -0.79f ? -0.79f : r;
+#endif
     z = r * r;
     s = (((-0.00019515295571181923f * z + 0.008332161232829094f) * z + -0.16666655242443085f) * z) * r + r;
     c = (((2.44331567955669e-05f * z + -0.0013887316454201937f) * z + 0.04166664555668831f) * z) * z - 0.5f * z + 1.0f;

@@ -9,7 +9,9 @@ The program is built with the sanitizers (float-cast-overflow included), so a
 conversion out of range (or any other undefined behaviour) in the header
 fails the test too; a copy of the header without the argument's clamp shows
 that the sanitizer does see one.  A build with -ffast-math must hold the same
-bound (it takes libm's sine and cosine).
+bound (it takes libm's sine and cosine).  The reduced argument is checked on
+every float of the fast range, against the bound only the analyser's copy
+clamps to.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ from wmr_asmc.codegen import float_math
 from wmr_asmc.codegen.precision import FLOAT
 
 MAIN = build.CHECK_PROGRAMS / "check_float_math.c"
+REDUCTION = build.CHECK_PROGRAMS / "check_float_reduction.c"
 
 
 def _runner(program):
@@ -121,3 +124,20 @@ def test_float_math_floor_equals_numpy_floor(evaluate):
     floors = evaluate(arguments)[:, 4]
     assert np.array_equal(floors, np.floor(arguments))        # -0.0 == 0.0: the sign may differ
     assert np.isnan(evaluate(np.array([np.nan], dtype=np.float32))[0, 4])
+
+
+def test_float_math_reduction_within_the_analysers_bound_for_every_argument(tmp_path):
+    """Every float with |x| <= FAST_LIMIT, both signs (beyond it, and for NaN,
+    the reduction takes 0: r = 0): |r| < REDUCED_BOUND, so the clamp that only
+    the analyser's copy has never changes r.  The two signs run side by side."""
+    program = build.compile_program(REDUCTION, [], tmp_path / "reduce", "float")
+    limit = int(np.float32(float_math.FAST_LIMIT).view(np.uint32))
+    sign = 1 << 31
+    running = [subprocess.Popen([str(program), str(first), str(first + limit)],
+                                stdout=subprocess.PIPE, text=True) for first in (0, sign)]
+    answers = [process.communicate()[0].split() for process in running]
+    assert [process.returncode for process in running] == [0, 0]
+    assert [int(answer[0]) for answer in answers] == [limit + 1, limit + 1]
+    largest = max(float.fromhex(answer[1]) for answer in answers)
+    # The reduction does reach the quadrant's edge (pi/4 and its rounding).
+    assert 0.785 < largest < float_math.REDUCED_BOUND, largest
