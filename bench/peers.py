@@ -13,6 +13,9 @@ timed back to back:
   ``input_output_response`` (scipy's RK45, output every dt) over the first
   ``--control-seconds`` and scaled to the run: it is too slow to run whole.
 
+``sim.simulate`` and the plain-Python loop are timed in turn, five times
+each, and the ratio is of their medians, as for the campaign below.
+
 A campaign (``--runs`` runs of the eight, ``--duration`` s each, one core),
 the sampled robots, disturbances and starts of ``wmr-asmc sweep``:
 
@@ -113,29 +116,37 @@ def _control_peer(config, seconds: float) -> float:
     return time.perf_counter() - begin
 
 
-#: Timed runs of the project's simulate and of the plain-Python loop (median).
+#: Timed runs of the project's simulate and of the plain-Python loop, in turn (median).
 REPEATS = 5
 #: Alternating timings of the campaign peer and of the sweep (median of each).
 CAMPAIGN_REPEATS = 3
 
 
-def _median_timed(function, *arguments):
-    """The median wall seconds of REPEATS calls, and one call's result."""
-    seconds, kept = timed(function, *arguments)
-    times = [seconds]
-    for _ in range(REPEATS - 1):
-        # Each result dropped at once: holding five runs' tables would time fresh pages.
-        times.append(timed(function, *arguments)[0])
-    return statistics.median(times), kept
+def _alternating_medians(first, second, *arguments):
+    """The median wall seconds of REPEATS calls of ``first`` and of ``second``,
+    called in turn (first, second, first, ...) so a drift of a shared host's
+    speed moves both alike, and one call's result of each."""
+    times = ([], [])
+    kept = [None, None]
+    for repeat in range(REPEATS):
+        for index, function in enumerate((first, second)):
+            seconds, value = timed(function, *arguments)
+            times[index].append(seconds)
+            # Each result but the first dropped at once: holding five runs'
+            # tables would time fresh pages.
+            if repeat == 0:
+                kept[index] = value
+            del value
+    return statistics.median(times[0]), kept[0], statistics.median(times[1]), kept[1]
 
 
 def single_run(config, control_seconds: float) -> dict:
     duration, dt = config.scenario.duration, config.sim.dt
     simulate(config)                                   # warm: the cached build is loaded
     # Medians of REPEATS runs each: one 0.04 s timing moves by a tenth from run to run.
-    project, run = _median_timed(simulate, config)
+    project, run, loop, (_, kept, loop_metrics) = _alternating_medians(
+        simulate, python_loop.rollout, config)
     project_metrics = run_metrics.tracking_metrics(run.table)
-    loop, (_, kept, loop_metrics) = _median_timed(python_loop.rollout, config)
     baseline, states = timed(numpy_baseline.rollout, config)
     stride = int(round(1.0 / dt))
     reference = _every_second(run, dt)
