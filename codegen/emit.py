@@ -6,6 +6,9 @@ CasADi writes the C; this module only
   merges repeated identical subexpressions (the same ``sin``/``cos`` of one
   angle written several times by the chain rule) without reordering any
   arithmetic, so the values are the same bits as the uncompressed Function;
+* prints an SX Function's statements itself, from CasADi's instruction
+  list (:mod:`codegen.straight_line`: booleans as ``int``, one selection per
+  ``if_else``), in CasADi's order and to the same bits;
 * marks every function parameter as used (CasADi's entry points take
   ``iw``, ``w`` and ``mem`` whether they need them or not, which
   ``-Wextra -Werror`` rejects);
@@ -29,6 +32,7 @@ from pathlib import Path
 
 import casadi as ca
 
+from . import straight_line
 from .precision import PRECISIONS, Precision
 from .render import banner, render
 from .model_hash import FUNCTION_SOURCE
@@ -205,10 +209,19 @@ def internal_helpers(source: str) -> str:
     return _HELPER.sub(r"static \1", source)
 
 
-def function_sources(function: ca.Function, precision: Precision) -> dict[str, str]:
-    """``{"<name>.c": text, "<name>.h": text}`` for one Function and precision."""
+def function_sources(function: ca.Function, precision: Precision,
+                     straight: bool = True) -> dict[str, str]:
+    """``{"<name>.c": text, "<name>.h": text}`` for one Function and precision.
+
+    An SXFunction's body is :func:`codegen.straight_line.body` unless
+    ``straight`` is False (CasADi's own statements: the tests' reference)."""
     name = function.name()
-    source, header = _casadi_code(compress(function), precision)
+    compressed = compress(function)
+    source, header = _casadi_code(compressed, precision)
+    what = "CasADi C of the Function (entry point, _work sizes, sparsity)"
+    if straight and compressed.is_a("SXFunction"):
+        source = straight_line.replace_body(source, compressed)
+        what = "C of the Function (statements by codegen/straight_line.py)"
     source = use_arguments_directly(inline_min_max(mark_parameters_used(source)))
     source = include_own_header(internal_helpers(source), name)
     if precision.math_suffix:
@@ -216,8 +229,7 @@ def function_sources(function: ca.Function, precision: Precision) -> dict[str, s
                                   f"{name}.c")
         header = to_float(header, f"{name}.h")
     return {
-        f"{name}.c": function_banner(function, precision, "CasADi C of the Function (entry "
-                                     "point, _work sizes, sparsity)") + source,
+        f"{name}.c": function_banner(function, precision, what) + source,
         f"{name}.h": function_banner(function, precision, "declarations of the Function's C API")
         + render("function_header.h.j2", guard=f"WMR_GENERATED_{name.upper()}_H", casadi=header),
     }

@@ -27,7 +27,7 @@ extern "C" {
  * Recompute it from a generated tree with
  *   python -c "from wmr_asmc.codegen import model_hash, tree; print(model_hash.model_hash_of_tree(tree.GENERATED))"
  */
-#define WMR_ASMC_MODEL_HASH "13988943804ded6bef5f23d517e48a9aaac32d5be04048d3934c564b4fa4373a"
+#define WMR_ASMC_MODEL_HASH "fc45528835897957aead27848573ea827925fb1d92019926653b6a8a1bfd6c1b"
 
 #ifdef __cplusplus
 } /* extern "C" */

@@ -141,7 +141,7 @@ def test_c_api_model_hash_is_the_stated_sha256_of_the_function_files(printed, tm
     api.write_text(api.read_text() + "\n")
     assert _recomputed_hash(copy) == stated
     step = copy / "double" / "wmr_asmc_step.c"
-    step.write_text(step.read_text().replace("a00", "b00"))
+    step.write_text(step.read_text().replace("return 0;", "return 1;", 1))
     assert _recomputed_hash(copy) != stated
 
 

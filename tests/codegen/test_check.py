@@ -35,7 +35,7 @@ def test_codegen_check_fails_on_a_hand_edit_and_passes_after_regeneration(tmp_pa
     edited = copy / "float" / "wmr_asmc_step.c"
     text = edited.read_text()
     # the first assignment of the body, whatever the model makes it
-    line = next(row for row in text.split("\n") if row.startswith("  a") and row.endswith(";"))
+    line = next(row for row in text.split("\n") if row.startswith("  const ") and row.endswith(";"))
     edited.write_text(text.replace(line, line[:-1] + " + 1.f;", 1))
     done = run_codegen("--check", "--output", copy)
     assert done.returncode == 1

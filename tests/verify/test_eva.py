@@ -50,16 +50,18 @@ def _divide_by_voltage_limit(text: str) -> tuple[str, str]:
     low, _, low_open = limits.INPUT_LIMITS["parameters"][
         names.CONTROLLER_PARAMETERS.index("voltage_limit")]
     assert low == 0 and not low_open
-    division = re.search(r"^  (a\d+)=\((a\d+)/(a\d+)\);$", text, re.M)
-    broken = f"  {division.group(1)}=({division.group(2)}/{_parameter_argument('voltage_limit')});"
+    division = re.search(r"^  const (\w+) (v\d+)=\((v\d+)/(v\d+)\);$", text, re.M)
+    broken = (f"  const {division.group(1)} {division.group(2)}=({division.group(3)}/"
+              f"{_parameter_argument('voltage_limit')});")
     return text[:division.start()] + broken + text[division.end():], broken.strip()
 
 
 def _read_past_the_pose(text: str) -> tuple[str, str]:
     # pose has WMR_NPOSE elements: index WMR_NPOSE is one past the end.
     position = list(limits.INPUT_NAMES).index("pose")
-    read = re.search(rf"^  (a\d+)=arg\[{position}\]\[{len(names.POSE) - 1}\];$", text, re.M)
-    broken = f"  {read.group(1)}=arg[{position}][{len(names.POSE)}];"
+    read = re.search(rf"^  const (\w+) (v\d+)=arg\[{position}\]\[{len(names.POSE) - 1}\];$",
+                     text, re.M)
+    broken = f"  const {read.group(1)} {read.group(2)}=arg[{position}][{len(names.POSE)}];"
     return text[:read.start()] + broken + text[read.end():], broken.strip()
 
 
