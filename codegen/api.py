@@ -35,7 +35,7 @@ import math
 from wmr_asmc.model import config, functions, kinds, names, table
 from wmr_asmc.model import limits as input_limits
 
-from . import descriptions
+from . import descriptions, emit, straight_line
 from .controllers import PRESET_TEXT, controller_text
 from .dimensions import enum_name
 from .precision import Precision
@@ -298,9 +298,19 @@ def _output_values(result: str) -> list[str]:
     return values
 
 
+def _step_inline(kind: str, precision: Precision) -> str:
+    """The step's statements as a static inline function of the typed step's file
+    (:func:`codegen.straight_line.inline_function`): no call, no pointer arrays."""
+    step = emit.compress(_step(kind))
+    text = straight_line.inline_function(step, precision.c_type)
+    if precision.math_suffix:
+        text = emit.to_float(text, f"wmr_{kind}_controller.c", precision.own_math)
+    return text
+
+
 def controller_files(kind: str, precision: Precision) -> dict[str, str]:
     """``wmr_<kind>_controller.h/.c`` for one controller and precision, with banners."""
-    _step(kind)
+    step_inline = _step_inline(kind, precision)
     text = controller_text(kind, names.CONTROLLER_STATE)
     gammas = [name for name in names.CONTROLLER_STATE if name.startswith("gamma")]
     if len(gammas) != 2 or not all(name.startswith(("integral", "gamma"))
@@ -325,6 +335,9 @@ def controller_files(kind: str, precision: Precision) -> dict[str, str]:
                              for name in text.gamma_parameters] or ["0", "0"],
         "arguments": [_ARGUMENTS.get(name, name) for name in _INPUTS],
         "results": [_RESULTS.get(name, f"output->{name}") for name in functions.STEP_OUTPUTS],
+        "step_inline": step_inline,
+        "own_math_header": precision.own_math_header if any(
+            f"{own}(" in step_inline for own in precision.own_math.values()) else None,
         "output_sum": _output_values("output->"),
         "outputs_finite": [f"isfinite({v})" for v in _output_values("result->")],
     }

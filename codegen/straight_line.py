@@ -28,7 +28,7 @@ import math
 
 import casadi as ca
 
-__all__ = ["body", "replace_body"]
+__all__ = ["body", "replace_body", "inline_function"]
 
 _BINARY = {ca.OP_ADD: "({0}+{1})", ca.OP_SUB: "({0}-{1})", ca.OP_MUL: "({0}*{1})",
            ca.OP_DIV: "({0}/{1})", ca.OP_FMIN: "casadi_fmin({0},{1})",
@@ -180,3 +180,16 @@ def replace_body(source: str, function: ca.Function) -> str:
     end = source.index(_END, start)
     return source[:start] + body(function) + source[end:]
 
+
+def inline_function(function: ca.Function, real_type: str) -> str:
+    """``static inline int <name>_inline(...)``: :func:`body` over named pointers
+    (the Function's input and output names, their sizes in the declaration) and
+    CasADi's helpers written out, for a caller that includes it (the typed step)."""
+    inputs = [function.name_in(i) for i in range(function.n_in())]
+    outputs = [function.name_out(i) for i in range(function.n_out())]
+    declarations = ([f"const {real_type} {name}[{function.numel_in(i)}]"
+                     for i, name in enumerate(inputs)]
+                    + [f"{real_type} {name}[{function.numel_out(i)}]"
+                       for i, name in enumerate(outputs)])
+    return (f"static inline int {function.name()}_inline({', '.join(declarations)})\n{{\n"
+            + body(function, inputs, outputs, real_type, helpers=False) + "  return 0;\n}\n")

@@ -108,7 +108,8 @@ clean:
 # ---- The generated controller --------------------------------------------
 # GEN_DIR holds the generated float C (wmr_*.c/.h).
 GEN_DIR ?= ../generated/$(PRECISION)
-# The typed float ASMC API: exactly the three files its header asks for.
+# The typed float ASMC API (the two files its header asks for), and the raw
+# step, which the bench times beside it.
 GEN_ASMC_OBJ := $(BUILD)/gen/wmr_asmc_controller.o $(BUILD)/gen/wmr_controller.o \
                 $(BUILD)/gen/wmr_asmc_step.o $(BUILD)/bench/step_typed.o
 BENCH_OBJ := $(BUILD)/bench/step_bench.o $(BUILD)/bench/step_handwritten.o \
@@ -136,6 +137,7 @@ $(BUILD)/step_bench.elf: $(BENCH_OBJ) $(CORE_OBJ) mcu.ld board/$(TARGET)/memory.
 
 PIL_OBJ := $(BUILD)/pil/replay_main.o $(BUILD)/pil/replay_reader.o \
            $(BUILD)/bench/step_handwritten.o $(BUILD)/bench/handwritten/asmc_step.o \
+           $(BUILD)/bench/step_raw_casadi.o \
            $(BUILD)/bench/step_handwritten_guarded.o $(BUILD)/bench/handwritten/asmc_guarded.o \
            $(GEN_ASMC_OBJ)
 $(BUILD)/pil_replay.elf: $(PIL_OBJ) $(CORE_OBJ) mcu.ld board/$(TARGET)/memory.ld $(BUILD)/board.env

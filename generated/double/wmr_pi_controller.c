@@ -10,8 +10,212 @@
 #include <stddef.h>
 
 #include "wmr_pi_controller.h"
-#include "wmr_pi_step.h"
 #include "wmr_input_guard.h"
+
+/* wmr_pi_step's statements (the same instructions as wmr_pi_step.c's,
+ * by codegen/straight_line.py), inline: the typed step passes its pointers
+ * straight in, with no call and no argument arrays. */
+static inline int wmr_pi_step_inline(const double pose[3], const double velocity[2], const double reference[7], const double state[4], const double parameters[32], double torque[2], double voltage[2], double state_next[4], double surface[2], double velocity_error[2], double tracking_error[3], double saturated[1])
+{
+  const double v000=0.;
+  const double v001=parameters[8];
+  const int b002=(v000<v001);
+  const double v003=parameters[4];
+  const double v004=parameters[7];
+  const double v005=parameters[5];
+  const double v006=(v004*v005);
+  const double v007=(v003/v006);
+  const double v008=parameters[0];
+  const double v009=parameters[3];
+  const double v010=(v008*v009);
+  const double v011=2.;
+  const double v012=(v010/v011);
+  const double v013=reference[2];
+  const double v014=pose[2];
+  const double v015=(v013-v014);
+  const double v016=cos(v015);
+  const double v017=reference[5];
+  const double v018=(v016*v017);
+  const double v019=reference[3];
+  const double v020=sin(v015);
+  const double v021=reference[4];
+  const double v022=velocity[1];
+  const double v023=(v021-v022);
+  const double v024=(v020*v023);
+  const double v025=(v019*v024);
+  const double v026=(v018-v025);
+  const double v027=parameters[9];
+  const double v028=cos(v014);
+  const double v029=reference[1];
+  const double v030=pose[1];
+  const double v031=(v029-v030);
+  const double v032=(v028*v031);
+  const double v033=sin(v014);
+  const double v034=reference[0];
+  const double v035=pose[0];
+  const double v036=(v034-v035);
+  const double v037=(v033*v036);
+  const double v038=(v032-v037);
+  const double v039=(v022*v038);
+  const double v040=velocity[0];
+  const double v041=(v039-v040);
+  const double v042=(v019*v016);
+  const double v043=(v041+v042);
+  const double v044=(v027*v043);
+  const double v045=(v026+v044);
+  const double v046=parameters[28];
+  const double v047=(v028*v036);
+  const double v048=(v033*v031);
+  const double v049=(v047+v048);
+  const double v050=(v027*v049);
+  const double v051=(v042+v050);
+  const double v052=(v051-v040);
+  const double v053=(v046*v052);
+  const double v054=(v045+v053);
+  const double v055=parameters[30];
+  const double v056=state[0];
+  const double v057=(v055*v056);
+  const double v058=(v054+v057);
+  const double v059=(v012*v058);
+  const double v060=parameters[1];
+  const double v061=(v060*v009);
+  const double v062=parameters[2];
+  const double v063=(v061/v062);
+  const double v064=reference[6];
+  const double v065=parameters[10];
+  const double v066=(v065*v017);
+  const double v067=(v038*v066);
+  const double v068=(v065*v019);
+  const double v069=(v019*v020);
+  const double v070=(v022*v049);
+  const double v071=(v069-v070);
+  const double v072=(v068*v071);
+  const double v073=(v067+v072);
+  const double v074=(v064+v073);
+  const double v075=parameters[11];
+  const double v076=(v075*v017);
+  const double v077=(v020*v076);
+  const double v078=(v075*v019);
+  const double v079=(v016*v023);
+  const double v080=(v078*v079);
+  const double v081=(v077+v080);
+  const double v082=(v074+v081);
+  const double v083=parameters[29];
+  const double v084=(v068*v038);
+  const double v085=(v021+v084);
+  const double v086=(v078*v020);
+  const double v087=(v085+v086);
+  const double v088=(v087-v022);
+  const double v089=(v083*v088);
+  const double v090=(v082+v089);
+  const double v091=parameters[31];
+  const double v092=state[1];
+  const double v093=(v091*v092);
+  const double v094=(v090+v093);
+  const double v095=(v063*v094);
+  const double v096=(v059+v095);
+  const double v097=(v007*v096);
+  const double v098=parameters[6];
+  const double v099=(v098*v004);
+  const double v100=(v062/v011);
+  const double v101=(v100*v022);
+  const double v102=(v040+v101);
+  const double v103=(v102/v009);
+  const double v104=(v099*v103);
+  const double v105=(v097+v104);
+  const double v106=fabs(v105);
+  const int b107=(v001<v106);
+  const int b108=(b002&&b107);
+  const double v109=(v006/v003);
+  const double v110=(-v001);
+  const double v111=(v105>v110?v105:(v105<=v110?v110:(v110!=v110?v105:v110)));
+  const double v112=(v111<v001?v111:(v111>=v001?v001:(v001!=v001?v111:v001)));
+  const double v113=(v112-v104);
+  const double v114=(v109*v113);
+  const double v118=(b108?(v114+0.):(v096+0.));
+  torque[0]=v118;
+  const double v119=(v059-v095);
+  const double v120=(v007*v119);
+  const double v121=(v040-v101);
+  const double v122=(v121/v009);
+  const double v123=(v099*v122);
+  const double v124=(v120+v123);
+  const double v125=fabs(v124);
+  const int b126=(v001<v125);
+  const int b127=(b002&&b126);
+  const double v128=(v124>v110?v124:(v124<=v110?v110:(v110!=v110?v124:v110)));
+  const double v129=(v128<v001?v128:(v128>=v001?v001:(v001!=v001?v128:v001)));
+  const double v130=(v129-v123);
+  const double v131=(v109*v130);
+  const double v135=(b127?(v131+0.):(v119+0.));
+  torque[1]=v135;
+  const double v139=(b002?(v112+0.):(v105+0.));
+  voltage[0]=v139;
+  const double v142=(b002?(v129+0.):(v124+0.));
+  voltage[1]=v142;
+  const double v143=parameters[20];
+  const int b144=(v000<v143);
+  const double v145=parameters[22];
+  const int b146=(v000<v145);
+  const int b147=(b108||b127);
+  const int b148=(b146&&b147);
+  const int b149=(!b148);
+  const double v150=parameters[23];
+  const double v151=(v150*v052);
+  const double v152=(b149?v151:0);
+  const double v153=(v056+v152);
+  const double v154=(-v143);
+  const double v155=(v153>v154?v153:(v153<=v154?v154:(v154!=v154?v153:v154)));
+  const double v156=(v155<v143?v155:(v155>=v143?v143:(v143!=v143?v155:v143)));
+  const double v160=(b144?(v156+0.):(v153+0.));
+  state_next[0]=v160;
+  const double v161=parameters[21];
+  const int b162=(v000<v161);
+  const double v163=(v150*v088);
+  const double v164=(b149?v163:0);
+  const double v165=(v092+v164);
+  const double v166=(-v161);
+  const double v167=(v165>v166?v165:(v165<=v166?v166:(v166!=v166?v165:v166)));
+  const double v168=(v167<v161?v167:(v167>=v161?v161:(v161!=v161?v167:v161)));
+  const double v172=(b162?(v168+0.):(v165+0.));
+  state_next[1]=v172;
+  const double v173=state[2];
+  state_next[2]=v173;
+  const double v174=state[3];
+  state_next[3]=v174;
+  const double v175=parameters[12];
+  const double v176=(v175*v056);
+  const double v177=(v052+v176);
+  surface[0]=v177;
+  const double v178=(v175*v092);
+  const double v179=(v088+v178);
+  surface[1]=v179;
+  velocity_error[0]=v052;
+  velocity_error[1]=v088;
+  tracking_error[0]=v049;
+  tracking_error[1]=v038;
+  const double v180=3.1415926535897931e+00;
+  const double v181=6.2831853071795862e+00;
+  const double v182=1.5915494309189535e-01;
+  const double v183=(v180-v015);
+  const double v184=(v182*v183);
+  const double v185=floor(v184);
+  const double v186=(v181*v185);
+  const double v187=(v015+v186);
+  const int b188=(v180<v187);
+  const double v189=(v187-v181);
+  const double v193=(b188?(v189+0.):(v187+0.));
+  const double v194=-3.1415926535897931e+00;
+  const int b195=(v193<=v194);
+  const double v196=(v193+v181);
+  const double v200=(b195?(v196+0.):(v193+0.));
+  tracking_error[2]=v200;
+  const double v201=1.;
+  const double v202=(b147?v201:0);
+  saturated[0]=v202;
+  return 0;
+}
+
 
 static void wmr_pi_state_vector(const wmr_pi_controller *controller, wmr_real state[WMR_NZ])
 {
@@ -106,10 +310,6 @@ wmr_status wmr_pi_controller_step(wmr_pi_controller *controller,
 {
     wmr_real state[WMR_NZ], state_next[WMR_NZ], saturated = 0, sum;
     uint64_t checksum;
-    const wmr_real *arg[wmr_pi_step_SZ_ARG];
-    wmr_real *res[wmr_pi_step_SZ_RES];
-    int iw[wmr_pi_step_SZ_IW + 1];
-    wmr_real w[wmr_pi_step_SZ_W + 1];
     wmr_status status;
     if (output == NULL) {
         return WMR_STATUS_BAD_ARGUMENT;
@@ -133,19 +333,7 @@ wmr_status wmr_pi_controller_step(wmr_pi_controller *controller,
             return wmr_pi_fault(output, status);
         }
     }
-    arg[0] = pose;
-    arg[1] = velocity;
-    arg[2] = reference;
-    arg[3] = state;
-    arg[4] = controller->parameters;
-    res[0] = output->torque;
-    res[1] = output->voltage;
-    res[2] = state_next;
-    res[3] = output->surface;
-    res[4] = output->velocity_error;
-    res[5] = output->tracking_error;
-    res[6] = &saturated;
-    if (wmr_pi_step(arg, res, iw, w, 0) != 0) {
+    if (wmr_pi_step_inline(pose, velocity, reference, state, controller->parameters, output->torque, output->voltage, state_next, output->surface, output->velocity_error, output->tracking_error, &saturated) != 0) {
         return wmr_pi_fault(output, WMR_STATUS_BAD_OUTPUT);
     }
     /* A finite input can still overflow; nothing non-finite leaves the API.

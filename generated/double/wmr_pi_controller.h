@@ -12,8 +12,9 @@
 /* Typed API of the PI velocity-loop baseline: kinematic law (7) with a PI on e_c (12), no switching term
  * (double), over the generated wmr_pi_step (model.functions.controller_step("pi")).
  *
- * Build: compile wmr_pi_controller.c, wmr_controller.c and
- * wmr_pi_step.c from this directory; the headers need only this
+ * Build: compile wmr_pi_controller.c and wmr_controller.c from this
+ * directory (the step's statements are inline in the first; wmr_pi_step.c
+ * is the raw entry point, for its own callers); the headers need only this
  * directory and its parent (wmr_dimensions.h, wmr_version.h); link libm.
  * The float build uses float math only (no double arithmetic, no double libm call).
  * C++ includes these headers as they are (extern "C").

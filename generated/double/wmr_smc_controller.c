@@ -10,8 +10,218 @@
 #include <stddef.h>
 
 #include "wmr_smc_controller.h"
-#include "wmr_smc_step.h"
 #include "wmr_input_guard.h"
+
+/* wmr_smc_step's statements (the same instructions as wmr_smc_step.c's,
+ * by codegen/straight_line.py), inline: the typed step passes its pointers
+ * straight in, with no call and no argument arrays. */
+static inline int wmr_smc_step_inline(const double pose[3], const double velocity[2], const double reference[7], const double state[4], const double parameters[32], double torque[2], double voltage[2], double state_next[4], double surface[2], double velocity_error[2], double tracking_error[3], double saturated[1])
+{
+  const double v000=0.;
+  const double v001=parameters[8];
+  const int b002=(v000<v001);
+  const double v003=parameters[4];
+  const double v004=parameters[7];
+  const double v005=parameters[5];
+  const double v006=(v004*v005);
+  const double v007=(v003/v006);
+  const double v008=parameters[0];
+  const double v009=parameters[3];
+  const double v010=(v008*v009);
+  const double v011=2.;
+  const double v012=(v010/v011);
+  const double v013=reference[2];
+  const double v014=pose[2];
+  const double v015=(v013-v014);
+  const double v016=cos(v015);
+  const double v017=reference[5];
+  const double v018=(v016*v017);
+  const double v019=reference[3];
+  const double v020=sin(v015);
+  const double v021=reference[4];
+  const double v022=velocity[1];
+  const double v023=(v021-v022);
+  const double v024=(v020*v023);
+  const double v025=(v019*v024);
+  const double v026=(v018-v025);
+  const double v027=parameters[9];
+  const double v028=cos(v014);
+  const double v029=reference[1];
+  const double v030=pose[1];
+  const double v031=(v029-v030);
+  const double v032=(v028*v031);
+  const double v033=sin(v014);
+  const double v034=reference[0];
+  const double v035=pose[0];
+  const double v036=(v034-v035);
+  const double v037=(v033*v036);
+  const double v038=(v032-v037);
+  const double v039=(v022*v038);
+  const double v040=velocity[0];
+  const double v041=(v039-v040);
+  const double v042=(v019*v016);
+  const double v043=(v041+v042);
+  const double v044=(v027*v043);
+  const double v045=(v026+v044);
+  const double v046=parameters[12];
+  const double v047=(v028*v036);
+  const double v048=(v033*v031);
+  const double v049=(v047+v048);
+  const double v050=(v027*v049);
+  const double v051=(v042+v050);
+  const double v052=(v051-v040);
+  const double v053=(v046*v052);
+  const double v054=(v045+v053);
+  const double v055=parameters[14];
+  const double v056=state[0];
+  const double v057=(v046*v056);
+  const double v058=(v052+v057);
+  const double v059=parameters[13];
+  const double v060=(v058/v059);
+  const double v061=-1.;
+  const double v062=(v060>v061?v060:(v060<=v061?v061:(v061!=v061?v060:v061)));
+  const double v063=1.;
+  const double v064=(v062<v063?v062:(v062>=v063?v063:(v063!=v063?v062:v063)));
+  const double v065=(v055*v064);
+  const double v066=(v054+v065);
+  const double v067=(v012*v066);
+  const double v068=parameters[1];
+  const double v069=(v068*v009);
+  const double v070=parameters[2];
+  const double v071=(v069/v070);
+  const double v072=reference[6];
+  const double v073=parameters[10];
+  const double v074=(v073*v017);
+  const double v075=(v038*v074);
+  const double v076=(v073*v019);
+  const double v077=(v019*v020);
+  const double v078=(v022*v049);
+  const double v079=(v077-v078);
+  const double v080=(v076*v079);
+  const double v081=(v075+v080);
+  const double v082=(v072+v081);
+  const double v083=parameters[11];
+  const double v084=(v083*v017);
+  const double v085=(v020*v084);
+  const double v086=(v083*v019);
+  const double v087=(v016*v023);
+  const double v088=(v086*v087);
+  const double v089=(v085+v088);
+  const double v090=(v082+v089);
+  const double v091=(v076*v038);
+  const double v092=(v021+v091);
+  const double v093=(v086*v020);
+  const double v094=(v092+v093);
+  const double v095=(v094-v022);
+  const double v096=(v046*v095);
+  const double v097=(v090+v096);
+  const double v098=parameters[15];
+  const double v099=state[1];
+  const double v100=(v046*v099);
+  const double v101=(v095+v100);
+  const double v102=(v101/v059);
+  const double v103=(v102>v061?v102:(v102<=v061?v061:(v061!=v061?v102:v061)));
+  const double v104=(v103<v063?v103:(v103>=v063?v063:(v063!=v063?v103:v063)));
+  const double v105=(v098*v104);
+  const double v106=(v097+v105);
+  const double v107=(v071*v106);
+  const double v108=(v067+v107);
+  const double v109=(v007*v108);
+  const double v110=parameters[6];
+  const double v111=(v110*v004);
+  const double v112=(v070/v011);
+  const double v113=(v112*v022);
+  const double v114=(v040+v113);
+  const double v115=(v114/v009);
+  const double v116=(v111*v115);
+  const double v117=(v109+v116);
+  const double v118=fabs(v117);
+  const int b119=(v001<v118);
+  const int b120=(b002&&b119);
+  const double v121=(v006/v003);
+  const double v122=(-v001);
+  const double v123=(v117>v122?v117:(v117<=v122?v122:(v122!=v122?v117:v122)));
+  const double v124=(v123<v001?v123:(v123>=v001?v001:(v001!=v001?v123:v001)));
+  const double v125=(v124-v116);
+  const double v126=(v121*v125);
+  const double v130=(b120?(v126+0.):(v108+0.));
+  torque[0]=v130;
+  const double v131=(v067-v107);
+  const double v132=(v007*v131);
+  const double v133=(v040-v113);
+  const double v134=(v133/v009);
+  const double v135=(v111*v134);
+  const double v136=(v132+v135);
+  const double v137=fabs(v136);
+  const int b138=(v001<v137);
+  const int b139=(b002&&b138);
+  const double v140=(v136>v122?v136:(v136<=v122?v122:(v122!=v122?v136:v122)));
+  const double v141=(v140<v001?v140:(v140>=v001?v001:(v001!=v001?v140:v001)));
+  const double v142=(v141-v135);
+  const double v143=(v121*v142);
+  const double v147=(b139?(v143+0.):(v131+0.));
+  torque[1]=v147;
+  const double v151=(b002?(v124+0.):(v117+0.));
+  voltage[0]=v151;
+  const double v154=(b002?(v141+0.):(v136+0.));
+  voltage[1]=v154;
+  const double v155=parameters[20];
+  const int b156=(v000<v155);
+  const double v157=parameters[22];
+  const int b158=(v000<v157);
+  const int b159=(b120||b139);
+  const int b160=(b158&&b159);
+  const int b161=(!b160);
+  const double v162=parameters[23];
+  const double v163=(v162*v052);
+  const double v164=(b161?v163:0);
+  const double v165=(v056+v164);
+  const double v166=(-v155);
+  const double v167=(v165>v166?v165:(v165<=v166?v166:(v166!=v166?v165:v166)));
+  const double v168=(v167<v155?v167:(v167>=v155?v155:(v155!=v155?v167:v155)));
+  const double v172=(b156?(v168+0.):(v165+0.));
+  state_next[0]=v172;
+  const double v173=parameters[21];
+  const int b174=(v000<v173);
+  const double v175=(v162*v095);
+  const double v176=(b161?v175:0);
+  const double v177=(v099+v176);
+  const double v178=(-v173);
+  const double v179=(v177>v178?v177:(v177<=v178?v178:(v178!=v178?v177:v178)));
+  const double v180=(v179<v173?v179:(v179>=v173?v173:(v173!=v173?v179:v173)));
+  const double v184=(b174?(v180+0.):(v177+0.));
+  state_next[1]=v184;
+  const double v185=state[2];
+  state_next[2]=v185;
+  const double v186=state[3];
+  state_next[3]=v186;
+  surface[0]=v058;
+  surface[1]=v101;
+  velocity_error[0]=v052;
+  velocity_error[1]=v095;
+  tracking_error[0]=v049;
+  tracking_error[1]=v038;
+  const double v187=3.1415926535897931e+00;
+  const double v188=6.2831853071795862e+00;
+  const double v189=1.5915494309189535e-01;
+  const double v190=(v187-v015);
+  const double v191=(v189*v190);
+  const double v192=floor(v191);
+  const double v193=(v188*v192);
+  const double v194=(v015+v193);
+  const int b195=(v187<v194);
+  const double v196=(v194-v188);
+  const double v200=(b195?(v196+0.):(v194+0.));
+  const double v201=-3.1415926535897931e+00;
+  const int b202=(v200<=v201);
+  const double v203=(v200+v188);
+  const double v207=(b202?(v203+0.):(v200+0.));
+  tracking_error[2]=v207;
+  const double v208=(b159?v063:0);
+  saturated[0]=v208;
+  return 0;
+}
+
 
 static void wmr_smc_state_vector(const wmr_smc_controller *controller, wmr_real state[WMR_NZ])
 {
@@ -106,10 +316,6 @@ wmr_status wmr_smc_controller_step(wmr_smc_controller *controller,
 {
     wmr_real state[WMR_NZ], state_next[WMR_NZ], saturated = 0, sum;
     uint64_t checksum;
-    const wmr_real *arg[wmr_smc_step_SZ_ARG];
-    wmr_real *res[wmr_smc_step_SZ_RES];
-    int iw[wmr_smc_step_SZ_IW + 1];
-    wmr_real w[wmr_smc_step_SZ_W + 1];
     wmr_status status;
     if (output == NULL) {
         return WMR_STATUS_BAD_ARGUMENT;
@@ -133,19 +339,7 @@ wmr_status wmr_smc_controller_step(wmr_smc_controller *controller,
             return wmr_smc_fault(output, status);
         }
     }
-    arg[0] = pose;
-    arg[1] = velocity;
-    arg[2] = reference;
-    arg[3] = state;
-    arg[4] = controller->parameters;
-    res[0] = output->torque;
-    res[1] = output->voltage;
-    res[2] = state_next;
-    res[3] = output->surface;
-    res[4] = output->velocity_error;
-    res[5] = output->tracking_error;
-    res[6] = &saturated;
-    if (wmr_smc_step(arg, res, iw, w, 0) != 0) {
+    if (wmr_smc_step_inline(pose, velocity, reference, state, controller->parameters, output->torque, output->voltage, state_next, output->surface, output->velocity_error, output->tracking_error, &saturated) != 0) {
         return wmr_smc_fault(output, WMR_STATUS_BAD_OUTPUT);
     }
     /* A finite input can still overflow; nothing non-finite leaves the API.

@@ -12,8 +12,9 @@
 /* Typed API of the adaptive PI sliding-mode controller (ASMC): switching gain Gamma_hat adapted by (30), control (31)
  * (float), over the generated wmr_asmc_step (model.functions.controller_step("asmc")).
  *
- * Build: compile wmr_asmc_controller.c, wmr_controller.c and
- * wmr_asmc_step.c from this directory; the headers need only this
+ * Build: compile wmr_asmc_controller.c and wmr_controller.c from this
+ * directory (the step's statements are inline in the first; wmr_asmc_step.c
+ * is the raw entry point, for its own callers); the headers need only this
  * directory and its parent (wmr_dimensions.h, wmr_version.h); link libm.
  * The float build uses float math only (no double arithmetic, no double libm call).
  * C++ includes these headers as they are (extern "C").

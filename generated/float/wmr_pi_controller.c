@@ -10,8 +10,213 @@
 #include <stddef.h>
 
 #include "wmr_pi_controller.h"
-#include "wmr_pi_step.h"
 #include "wmr_input_guard.h"
+#include "wmr_float_math.h"
+
+/* wmr_pi_step's statements (the same instructions as wmr_pi_step.c's,
+ * by codegen/straight_line.py), inline: the typed step passes its pointers
+ * straight in, with no call and no argument arrays. */
+static inline int wmr_pi_step_inline(const float pose[3], const float velocity[2], const float reference[7], const float state[4], const float parameters[32], float torque[2], float voltage[2], float state_next[4], float surface[2], float velocity_error[2], float tracking_error[3], float saturated[1])
+{
+  const float v000=0.f;
+  const float v001=parameters[8];
+  const int b002=(v000<v001);
+  const float v003=parameters[4];
+  const float v004=parameters[7];
+  const float v005=parameters[5];
+  const float v006=(v004*v005);
+  const float v007=(v003/v006);
+  const float v008=parameters[0];
+  const float v009=parameters[3];
+  const float v010=(v008*v009);
+  const float v011=2.f;
+  const float v012=(v010/v011);
+  const float v013=reference[2];
+  const float v014=pose[2];
+  const float v015=(v013-v014);
+  const float v016=wmr_cosf(v015);
+  const float v017=reference[5];
+  const float v018=(v016*v017);
+  const float v019=reference[3];
+  const float v020=wmr_sinf(v015);
+  const float v021=reference[4];
+  const float v022=velocity[1];
+  const float v023=(v021-v022);
+  const float v024=(v020*v023);
+  const float v025=(v019*v024);
+  const float v026=(v018-v025);
+  const float v027=parameters[9];
+  const float v028=wmr_cosf(v014);
+  const float v029=reference[1];
+  const float v030=pose[1];
+  const float v031=(v029-v030);
+  const float v032=(v028*v031);
+  const float v033=wmr_sinf(v014);
+  const float v034=reference[0];
+  const float v035=pose[0];
+  const float v036=(v034-v035);
+  const float v037=(v033*v036);
+  const float v038=(v032-v037);
+  const float v039=(v022*v038);
+  const float v040=velocity[0];
+  const float v041=(v039-v040);
+  const float v042=(v019*v016);
+  const float v043=(v041+v042);
+  const float v044=(v027*v043);
+  const float v045=(v026+v044);
+  const float v046=parameters[28];
+  const float v047=(v028*v036);
+  const float v048=(v033*v031);
+  const float v049=(v047+v048);
+  const float v050=(v027*v049);
+  const float v051=(v042+v050);
+  const float v052=(v051-v040);
+  const float v053=(v046*v052);
+  const float v054=(v045+v053);
+  const float v055=parameters[30];
+  const float v056=state[0];
+  const float v057=(v055*v056);
+  const float v058=(v054+v057);
+  const float v059=(v012*v058);
+  const float v060=parameters[1];
+  const float v061=(v060*v009);
+  const float v062=parameters[2];
+  const float v063=(v061/v062);
+  const float v064=reference[6];
+  const float v065=parameters[10];
+  const float v066=(v065*v017);
+  const float v067=(v038*v066);
+  const float v068=(v065*v019);
+  const float v069=(v019*v020);
+  const float v070=(v022*v049);
+  const float v071=(v069-v070);
+  const float v072=(v068*v071);
+  const float v073=(v067+v072);
+  const float v074=(v064+v073);
+  const float v075=parameters[11];
+  const float v076=(v075*v017);
+  const float v077=(v020*v076);
+  const float v078=(v075*v019);
+  const float v079=(v016*v023);
+  const float v080=(v078*v079);
+  const float v081=(v077+v080);
+  const float v082=(v074+v081);
+  const float v083=parameters[29];
+  const float v084=(v068*v038);
+  const float v085=(v021+v084);
+  const float v086=(v078*v020);
+  const float v087=(v085+v086);
+  const float v088=(v087-v022);
+  const float v089=(v083*v088);
+  const float v090=(v082+v089);
+  const float v091=parameters[31];
+  const float v092=state[1];
+  const float v093=(v091*v092);
+  const float v094=(v090+v093);
+  const float v095=(v063*v094);
+  const float v096=(v059+v095);
+  const float v097=(v007*v096);
+  const float v098=parameters[6];
+  const float v099=(v098*v004);
+  const float v100=(v062/v011);
+  const float v101=(v100*v022);
+  const float v102=(v040+v101);
+  const float v103=(v102/v009);
+  const float v104=(v099*v103);
+  const float v105=(v097+v104);
+  const float v106=fabsf(v105);
+  const int b107=(v001<v106);
+  const int b108=(b002&&b107);
+  const float v109=(v006/v003);
+  const float v110=(-v001);
+  const float v111=(v105>v110?v105:(v105<=v110?v110:(v110!=v110?v105:v110)));
+  const float v112=(v111<v001?v111:(v111>=v001?v001:(v001!=v001?v111:v001)));
+  const float v113=(v112-v104);
+  const float v114=(v109*v113);
+  const float v118=(b108?(v114+0.f):(v096+0.f));
+  torque[0]=v118;
+  const float v119=(v059-v095);
+  const float v120=(v007*v119);
+  const float v121=(v040-v101);
+  const float v122=(v121/v009);
+  const float v123=(v099*v122);
+  const float v124=(v120+v123);
+  const float v125=fabsf(v124);
+  const int b126=(v001<v125);
+  const int b127=(b002&&b126);
+  const float v128=(v124>v110?v124:(v124<=v110?v110:(v110!=v110?v124:v110)));
+  const float v129=(v128<v001?v128:(v128>=v001?v001:(v001!=v001?v128:v001)));
+  const float v130=(v129-v123);
+  const float v131=(v109*v130);
+  const float v135=(b127?(v131+0.f):(v119+0.f));
+  torque[1]=v135;
+  const float v139=(b002?(v112+0.f):(v105+0.f));
+  voltage[0]=v139;
+  const float v142=(b002?(v129+0.f):(v124+0.f));
+  voltage[1]=v142;
+  const float v143=parameters[20];
+  const int b144=(v000<v143);
+  const float v145=parameters[22];
+  const int b146=(v000<v145);
+  const int b147=(b108||b127);
+  const int b148=(b146&&b147);
+  const int b149=(!b148);
+  const float v150=parameters[23];
+  const float v151=(v150*v052);
+  const float v152=(b149?v151:0);
+  const float v153=(v056+v152);
+  const float v154=(-v143);
+  const float v155=(v153>v154?v153:(v153<=v154?v154:(v154!=v154?v153:v154)));
+  const float v156=(v155<v143?v155:(v155>=v143?v143:(v143!=v143?v155:v143)));
+  const float v160=(b144?(v156+0.f):(v153+0.f));
+  state_next[0]=v160;
+  const float v161=parameters[21];
+  const int b162=(v000<v161);
+  const float v163=(v150*v088);
+  const float v164=(b149?v163:0);
+  const float v165=(v092+v164);
+  const float v166=(-v161);
+  const float v167=(v165>v166?v165:(v165<=v166?v166:(v166!=v166?v165:v166)));
+  const float v168=(v167<v161?v167:(v167>=v161?v161:(v161!=v161?v167:v161)));
+  const float v172=(b162?(v168+0.f):(v165+0.f));
+  state_next[1]=v172;
+  const float v173=state[2];
+  state_next[2]=v173;
+  const float v174=state[3];
+  state_next[3]=v174;
+  const float v175=parameters[12];
+  const float v176=(v175*v056);
+  const float v177=(v052+v176);
+  surface[0]=v177;
+  const float v178=(v175*v092);
+  const float v179=(v088+v178);
+  surface[1]=v179;
+  velocity_error[0]=v052;
+  velocity_error[1]=v088;
+  tracking_error[0]=v049;
+  tracking_error[1]=v038;
+  const float v180=3.1415926535897931e+00f;
+  const float v181=6.2831853071795862e+00f;
+  const float v182=1.5915494309189535e-01f;
+  const float v183=(v180-v015);
+  const float v184=(v182*v183);
+  const float v185=wmr_floorf(v184);
+  const float v186=(v181*v185);
+  const float v187=(v015+v186);
+  const int b188=(v180<v187);
+  const float v189=(v187-v181);
+  const float v193=(b188?(v189+0.f):(v187+0.f));
+  const float v194=-3.1415926535897931e+00f;
+  const int b195=(v193<=v194);
+  const float v196=(v193+v181);
+  const float v200=(b195?(v196+0.f):(v193+0.f));
+  tracking_error[2]=v200;
+  const float v201=1.f;
+  const float v202=(b147?v201:0);
+  saturated[0]=v202;
+  return 0;
+}
+
 
 static void wmr_pi_state_vector(const wmr_pi_controller *controller, wmr_real state[WMR_NZ])
 {
@@ -106,10 +311,6 @@ wmr_status wmr_pi_controller_step(wmr_pi_controller *controller,
 {
     wmr_real state[WMR_NZ], state_next[WMR_NZ], saturated = 0, sum;
     uint32_t checksum;
-    const wmr_real *arg[wmr_pi_step_SZ_ARG];
-    wmr_real *res[wmr_pi_step_SZ_RES];
-    int iw[wmr_pi_step_SZ_IW + 1];
-    wmr_real w[wmr_pi_step_SZ_W + 1];
     wmr_status status;
     if (output == NULL) {
         return WMR_STATUS_BAD_ARGUMENT;
@@ -133,19 +334,7 @@ wmr_status wmr_pi_controller_step(wmr_pi_controller *controller,
             return wmr_pi_fault(output, status);
         }
     }
-    arg[0] = pose;
-    arg[1] = velocity;
-    arg[2] = reference;
-    arg[3] = state;
-    arg[4] = controller->parameters;
-    res[0] = output->torque;
-    res[1] = output->voltage;
-    res[2] = state_next;
-    res[3] = output->surface;
-    res[4] = output->velocity_error;
-    res[5] = output->tracking_error;
-    res[6] = &saturated;
-    if (wmr_pi_step(arg, res, iw, w, 0) != 0) {
+    if (wmr_pi_step_inline(pose, velocity, reference, state, controller->parameters, output->torque, output->voltage, state_next, output->surface, output->velocity_error, output->tracking_error, &saturated) != 0) {
         return wmr_pi_fault(output, WMR_STATUS_BAD_OUTPUT);
     }
     /* A finite input can still overflow; nothing non-finite leaves the API.

@@ -10,8 +10,219 @@
 #include <stddef.h>
 
 #include "wmr_smc_controller.h"
-#include "wmr_smc_step.h"
 #include "wmr_input_guard.h"
+#include "wmr_float_math.h"
+
+/* wmr_smc_step's statements (the same instructions as wmr_smc_step.c's,
+ * by codegen/straight_line.py), inline: the typed step passes its pointers
+ * straight in, with no call and no argument arrays. */
+static inline int wmr_smc_step_inline(const float pose[3], const float velocity[2], const float reference[7], const float state[4], const float parameters[32], float torque[2], float voltage[2], float state_next[4], float surface[2], float velocity_error[2], float tracking_error[3], float saturated[1])
+{
+  const float v000=0.f;
+  const float v001=parameters[8];
+  const int b002=(v000<v001);
+  const float v003=parameters[4];
+  const float v004=parameters[7];
+  const float v005=parameters[5];
+  const float v006=(v004*v005);
+  const float v007=(v003/v006);
+  const float v008=parameters[0];
+  const float v009=parameters[3];
+  const float v010=(v008*v009);
+  const float v011=2.f;
+  const float v012=(v010/v011);
+  const float v013=reference[2];
+  const float v014=pose[2];
+  const float v015=(v013-v014);
+  const float v016=wmr_cosf(v015);
+  const float v017=reference[5];
+  const float v018=(v016*v017);
+  const float v019=reference[3];
+  const float v020=wmr_sinf(v015);
+  const float v021=reference[4];
+  const float v022=velocity[1];
+  const float v023=(v021-v022);
+  const float v024=(v020*v023);
+  const float v025=(v019*v024);
+  const float v026=(v018-v025);
+  const float v027=parameters[9];
+  const float v028=wmr_cosf(v014);
+  const float v029=reference[1];
+  const float v030=pose[1];
+  const float v031=(v029-v030);
+  const float v032=(v028*v031);
+  const float v033=wmr_sinf(v014);
+  const float v034=reference[0];
+  const float v035=pose[0];
+  const float v036=(v034-v035);
+  const float v037=(v033*v036);
+  const float v038=(v032-v037);
+  const float v039=(v022*v038);
+  const float v040=velocity[0];
+  const float v041=(v039-v040);
+  const float v042=(v019*v016);
+  const float v043=(v041+v042);
+  const float v044=(v027*v043);
+  const float v045=(v026+v044);
+  const float v046=parameters[12];
+  const float v047=(v028*v036);
+  const float v048=(v033*v031);
+  const float v049=(v047+v048);
+  const float v050=(v027*v049);
+  const float v051=(v042+v050);
+  const float v052=(v051-v040);
+  const float v053=(v046*v052);
+  const float v054=(v045+v053);
+  const float v055=parameters[14];
+  const float v056=state[0];
+  const float v057=(v046*v056);
+  const float v058=(v052+v057);
+  const float v059=parameters[13];
+  const float v060=(v058/v059);
+  const float v061=-1.f;
+  const float v062=(v060>v061?v060:(v060<=v061?v061:(v061!=v061?v060:v061)));
+  const float v063=1.f;
+  const float v064=(v062<v063?v062:(v062>=v063?v063:(v063!=v063?v062:v063)));
+  const float v065=(v055*v064);
+  const float v066=(v054+v065);
+  const float v067=(v012*v066);
+  const float v068=parameters[1];
+  const float v069=(v068*v009);
+  const float v070=parameters[2];
+  const float v071=(v069/v070);
+  const float v072=reference[6];
+  const float v073=parameters[10];
+  const float v074=(v073*v017);
+  const float v075=(v038*v074);
+  const float v076=(v073*v019);
+  const float v077=(v019*v020);
+  const float v078=(v022*v049);
+  const float v079=(v077-v078);
+  const float v080=(v076*v079);
+  const float v081=(v075+v080);
+  const float v082=(v072+v081);
+  const float v083=parameters[11];
+  const float v084=(v083*v017);
+  const float v085=(v020*v084);
+  const float v086=(v083*v019);
+  const float v087=(v016*v023);
+  const float v088=(v086*v087);
+  const float v089=(v085+v088);
+  const float v090=(v082+v089);
+  const float v091=(v076*v038);
+  const float v092=(v021+v091);
+  const float v093=(v086*v020);
+  const float v094=(v092+v093);
+  const float v095=(v094-v022);
+  const float v096=(v046*v095);
+  const float v097=(v090+v096);
+  const float v098=parameters[15];
+  const float v099=state[1];
+  const float v100=(v046*v099);
+  const float v101=(v095+v100);
+  const float v102=(v101/v059);
+  const float v103=(v102>v061?v102:(v102<=v061?v061:(v061!=v061?v102:v061)));
+  const float v104=(v103<v063?v103:(v103>=v063?v063:(v063!=v063?v103:v063)));
+  const float v105=(v098*v104);
+  const float v106=(v097+v105);
+  const float v107=(v071*v106);
+  const float v108=(v067+v107);
+  const float v109=(v007*v108);
+  const float v110=parameters[6];
+  const float v111=(v110*v004);
+  const float v112=(v070/v011);
+  const float v113=(v112*v022);
+  const float v114=(v040+v113);
+  const float v115=(v114/v009);
+  const float v116=(v111*v115);
+  const float v117=(v109+v116);
+  const float v118=fabsf(v117);
+  const int b119=(v001<v118);
+  const int b120=(b002&&b119);
+  const float v121=(v006/v003);
+  const float v122=(-v001);
+  const float v123=(v117>v122?v117:(v117<=v122?v122:(v122!=v122?v117:v122)));
+  const float v124=(v123<v001?v123:(v123>=v001?v001:(v001!=v001?v123:v001)));
+  const float v125=(v124-v116);
+  const float v126=(v121*v125);
+  const float v130=(b120?(v126+0.f):(v108+0.f));
+  torque[0]=v130;
+  const float v131=(v067-v107);
+  const float v132=(v007*v131);
+  const float v133=(v040-v113);
+  const float v134=(v133/v009);
+  const float v135=(v111*v134);
+  const float v136=(v132+v135);
+  const float v137=fabsf(v136);
+  const int b138=(v001<v137);
+  const int b139=(b002&&b138);
+  const float v140=(v136>v122?v136:(v136<=v122?v122:(v122!=v122?v136:v122)));
+  const float v141=(v140<v001?v140:(v140>=v001?v001:(v001!=v001?v140:v001)));
+  const float v142=(v141-v135);
+  const float v143=(v121*v142);
+  const float v147=(b139?(v143+0.f):(v131+0.f));
+  torque[1]=v147;
+  const float v151=(b002?(v124+0.f):(v117+0.f));
+  voltage[0]=v151;
+  const float v154=(b002?(v141+0.f):(v136+0.f));
+  voltage[1]=v154;
+  const float v155=parameters[20];
+  const int b156=(v000<v155);
+  const float v157=parameters[22];
+  const int b158=(v000<v157);
+  const int b159=(b120||b139);
+  const int b160=(b158&&b159);
+  const int b161=(!b160);
+  const float v162=parameters[23];
+  const float v163=(v162*v052);
+  const float v164=(b161?v163:0);
+  const float v165=(v056+v164);
+  const float v166=(-v155);
+  const float v167=(v165>v166?v165:(v165<=v166?v166:(v166!=v166?v165:v166)));
+  const float v168=(v167<v155?v167:(v167>=v155?v155:(v155!=v155?v167:v155)));
+  const float v172=(b156?(v168+0.f):(v165+0.f));
+  state_next[0]=v172;
+  const float v173=parameters[21];
+  const int b174=(v000<v173);
+  const float v175=(v162*v095);
+  const float v176=(b161?v175:0);
+  const float v177=(v099+v176);
+  const float v178=(-v173);
+  const float v179=(v177>v178?v177:(v177<=v178?v178:(v178!=v178?v177:v178)));
+  const float v180=(v179<v173?v179:(v179>=v173?v173:(v173!=v173?v179:v173)));
+  const float v184=(b174?(v180+0.f):(v177+0.f));
+  state_next[1]=v184;
+  const float v185=state[2];
+  state_next[2]=v185;
+  const float v186=state[3];
+  state_next[3]=v186;
+  surface[0]=v058;
+  surface[1]=v101;
+  velocity_error[0]=v052;
+  velocity_error[1]=v095;
+  tracking_error[0]=v049;
+  tracking_error[1]=v038;
+  const float v187=3.1415926535897931e+00f;
+  const float v188=6.2831853071795862e+00f;
+  const float v189=1.5915494309189535e-01f;
+  const float v190=(v187-v015);
+  const float v191=(v189*v190);
+  const float v192=wmr_floorf(v191);
+  const float v193=(v188*v192);
+  const float v194=(v015+v193);
+  const int b195=(v187<v194);
+  const float v196=(v194-v188);
+  const float v200=(b195?(v196+0.f):(v194+0.f));
+  const float v201=-3.1415926535897931e+00f;
+  const int b202=(v200<=v201);
+  const float v203=(v200+v188);
+  const float v207=(b202?(v203+0.f):(v200+0.f));
+  tracking_error[2]=v207;
+  const float v208=(b159?v063:0);
+  saturated[0]=v208;
+  return 0;
+}
+
 
 static void wmr_smc_state_vector(const wmr_smc_controller *controller, wmr_real state[WMR_NZ])
 {
@@ -106,10 +317,6 @@ wmr_status wmr_smc_controller_step(wmr_smc_controller *controller,
 {
     wmr_real state[WMR_NZ], state_next[WMR_NZ], saturated = 0, sum;
     uint32_t checksum;
-    const wmr_real *arg[wmr_smc_step_SZ_ARG];
-    wmr_real *res[wmr_smc_step_SZ_RES];
-    int iw[wmr_smc_step_SZ_IW + 1];
-    wmr_real w[wmr_smc_step_SZ_W + 1];
     wmr_status status;
     if (output == NULL) {
         return WMR_STATUS_BAD_ARGUMENT;
@@ -133,19 +340,7 @@ wmr_status wmr_smc_controller_step(wmr_smc_controller *controller,
             return wmr_smc_fault(output, status);
         }
     }
-    arg[0] = pose;
-    arg[1] = velocity;
-    arg[2] = reference;
-    arg[3] = state;
-    arg[4] = controller->parameters;
-    res[0] = output->torque;
-    res[1] = output->voltage;
-    res[2] = state_next;
-    res[3] = output->surface;
-    res[4] = output->velocity_error;
-    res[5] = output->tracking_error;
-    res[6] = &saturated;
-    if (wmr_smc_step(arg, res, iw, w, 0) != 0) {
+    if (wmr_smc_step_inline(pose, velocity, reference, state, controller->parameters, output->torque, output->voltage, state_next, output->surface, output->velocity_error, output->tracking_error, &saturated) != 0) {
         return wmr_smc_fault(output, WMR_STATUS_BAD_OUTPUT);
     }
     /* A finite input can still overflow; nothing non-finite leaves the API.

@@ -12,8 +12,9 @@
 /* Typed API of the PI sliding-mode controller (SMC) with a fixed switching gain K, (28)
  * (float), over the generated wmr_smc_step (model.functions.controller_step("smc")).
  *
- * Build: compile wmr_smc_controller.c, wmr_controller.c and
- * wmr_smc_step.c from this directory; the headers need only this
+ * Build: compile wmr_smc_controller.c and wmr_controller.c from this
+ * directory (the step's statements are inline in the first; wmr_smc_step.c
+ * is the raw entry point, for its own callers); the headers need only this
  * directory and its parent (wmr_dimensions.h, wmr_version.h); link libm.
  * The float build uses float math only (no double arithmetic, no double libm call).
  * C++ includes these headers as they are (extern "C").

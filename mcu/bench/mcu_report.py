@@ -67,7 +67,7 @@ def traced_means(elf, replay, folder):
     target = cycle_estimate.board("m4f")
     program = cycle_estimate.Program(elf, target)
     figures, statuses = {}, {}
-    for name, mode, function in (("typed", "", STEP), ("raw", "", "wmr_asmc_step"),
+    for name, mode, function in (("typed", "", STEP), ("raw", "raw", "wmr_asmc_step"),
                                  ("handwritten", "handwritten", "hw_asmc_step"),
                                  ("handwritten_guarded", "handwritten_guarded",
                                   "hw_asmc_guarded_step")):
@@ -138,9 +138,11 @@ def main():
     # typed API alone: the closed-loop firmware also links the generated plant
     # and period Functions, which a robot's firmware does not carry.
     replay_elf = build / "pil_replay.elf"
-    controller = symbol_bytes(replay_elf, r"^wmr_(asmc|controller|limits)")
+    # The typed API (its step holds the generated statements inline); the raw
+    # entry point wmr_asmc_step, linked for the "raw" mode, is not part of it.
+    controller = symbol_bytes(replay_elf, r"^wmr_(asmc_controller|controller|limits)")
     libm = symbol_bytes(replay_elf, r"^(sinf|cosf|atan2f|fmaxf|fminf|__ieee754_(rem_pio2f|atan2f)|__kernel_(sinf|cosf|rem_pio2f))$")
-    print(f"  controller code: generated step + typed API {controller} B, float libm it uses {libm} B")
+    print(f"  controller code: typed API with the generated step {controller} B, float libm it uses {libm} B")
     # Indirect calls: the HAL's world hooks and the kinds table's period rows
     # (the bound takes the worst of them at every indirect call).
     periods = [argument for name in kinds.NAMES for argument in ("--indirect", f"wmr_{name}_period")]

@@ -1,8 +1,9 @@
 /* PIL replay: runs the float controller on every recorded input sample and
  * writes what it computed, so the host can compare it step by step with
  * the double model.
- *   pil_replay INPUT.bin OUTPUT.bin [handwritten|handwritten_guarded]
- * Default is the generated step (typed API). Each output carries the step's retired
+ *   pil_replay INPUT.bin OUTPUT.bin [handwritten|handwritten_guarded|raw]
+ * Default is the generated step (typed API); raw is the CasADi entry point
+ * wmr_asmc_step itself, unguarded. Each output carries the step's retired
  * instructions, read single-shot from a free-running SysTick (quantised to
  * 40 at icount shift 0, unbiased on average; step_bench gives exact ones). */
 #include <stdint.h>
@@ -21,7 +22,7 @@ int app_main(int argc, char *argv[])
     static replay_reader_t reader;
     static replay_output_t outputs[OUT_CHUNK];
     if (argc < 3 || replay_open(&reader, argv[1]) != 0) {
-        print_str("usage: pil_replay INPUT.bin OUTPUT.bin [handwritten|handwritten_guarded]\n");
+        print_str("usage: pil_replay INPUT.bin OUTPUT.bin [handwritten|handwritten_guarded|raw]\n");
         return 64;
     }
     const int out_fd = hostio_open_write(argv[2]);
@@ -34,6 +35,8 @@ int app_main(int argc, char *argv[])
         step = step_handwritten;
     } else if (argc > 3 && strcmp(argv[3], "handwritten_guarded") == 0) {
         step = step_handwritten_guarded;
+    } else if (argc > 3 && strcmp(argv[3], "raw") == 0) {
+        step = step_raw;
     }
 
     uint32_t n = 0u, faults = 0u, pending = 0u, worst = 0u;

@@ -40,9 +40,8 @@ def test_verify_eva_every_function_of_every_kind_and_precision_is_proved(checks)
 
 
 def _parameter_argument(name: str) -> str:
-    """The CasADi step's read of parameter ``name``: arg[<parameters>][<index>]."""
-    position = list(limits.INPUT_NAMES).index("parameters")
-    return f"arg[{position}][{names.CONTROLLER_PARAMETERS.index(name)}]"
+    """The typed step's read of parameter ``name`` (its inline step's argument)."""
+    return f"parameters[{names.CONTROLLER_PARAMETERS.index(name)}]"
 
 
 def _divide_by_voltage_limit(text: str) -> tuple[str, str]:
@@ -58,10 +57,8 @@ def _divide_by_voltage_limit(text: str) -> tuple[str, str]:
 
 def _read_past_the_pose(text: str) -> tuple[str, str]:
     # pose has WMR_NPOSE elements: index WMR_NPOSE is one past the end.
-    position = list(limits.INPUT_NAMES).index("pose")
-    read = re.search(rf"^  const (\w+) (v\d+)=arg\[{position}\]\[{len(names.POSE) - 1}\];$",
-                     text, re.M)
-    broken = f"  const {read.group(1)} {read.group(2)}=arg[{position}][{len(names.POSE)}];"
+    read = re.search(rf"^  const (\w+) (v\d+)=pose\[{len(names.POSE) - 1}\];$", text, re.M)
+    broken = f"  const {read.group(1)} {read.group(2)}=pose[{len(names.POSE)}];"
     return text[:read.start()] + broken + text[read.end():], broken.strip()
 
 
@@ -70,7 +67,8 @@ def _read_past_the_pose(text: str) -> tuple[str, str]:
 def test_verify_eva_broken_step_fails_with_the_alarm_at_its_line(tmp_path, mutation):
     generated = tmp_path / "generated"
     shutil.copytree(GENERATED, generated)
-    step = generated / "float" / "wmr_asmc_step.c"
+    # The typed step's own file: it holds the step's statements inline.
+    step = generated / "float" / "wmr_asmc_controller.c"
     text, broken = mutation(step.read_text())
     step.write_text(text)
     line = text[:text.index(broken)].count("\n") + 1
