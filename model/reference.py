@@ -48,7 +48,9 @@ def from_position(name: str, t: ca.SX, x_r: ca.SX, y_r: ca.SX) -> ca.Function:
     w_r = (dx * ddy - dy * ddx) / speed_squared
     sample = ca.vertcat(x_r, y_r, ca.atan2(dy, dx), v_r, w_r,
                         _derivative(v_r, t), _derivative(w_r, t))
-    return ca.Function(name, [t], [sample], ["t"], ["reference"])
+    # Dense: a straight line's second derivatives are structural zeros, and
+    # the C of a sparse output leaves those entries of the caller's array unwritten.
+    return ca.Function(name, [t], [ca.densify(sample)], ["t"], ["reference"])
 
 
 def line(name: str = "wmr_reference_line") -> ca.Function:

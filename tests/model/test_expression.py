@@ -204,3 +204,13 @@ def test_expression_reference_refusal_names_the_first_failing_time(x, y, duratio
     with pytest.raises(ConfigError) as caught:
         reference.check_finite(x, y, duration, points=points)
     assert fragment in str(caught.value), str(caught.value)
+
+
+@pytest.mark.parametrize("x, y", [("t", "0"), ("+".join(["0.01*t"] * 42), "0"), ("0", "2*t")])
+def test_expression_reference_of_a_straight_line_writes_every_entry(x, y):
+    """A line's second derivatives are structural zeros; the Function's output
+    must still be dense, or its C leaves those entries of the caller's array
+    unwritten (a compiled rollout then read stack garbage)."""
+    function = reference.from_expressions(x, y)
+    assert function.sparsity_out(0).is_dense()
+    assert function.nnz_out(0) == len(function(1.0).full())
