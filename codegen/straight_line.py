@@ -43,14 +43,15 @@ _BOOLEAN = set(_COMPARISON) | set(_LOGICAL) | {ca.OP_NOT}
 _OPERATION_NAMES = {getattr(ca, name): name for name in dir(ca) if name.startswith("OP_")}
 
 
-def _literal(value: float) -> str:
-    """A constant as CasADi prints it: ``2.`` for a whole number, else 17 digits,
-    and its ``casadi_inf`` (which its source defines where it uses one)."""
+def _literal(value: float, infinity: str) -> str:
+    """A constant as CasADi prints it: ``2.`` for a whole number that fits a
+    64-bit integer (in a float build the decimal is rounded once, so the
+    form decides the float), else 17 digits; an infinity as ``infinity``."""
     if math.isinf(value):
-        return "casadi_inf" if value > 0 else "-casadi_inf"
+        return infinity if value > 0 else f"-{infinity}"
     if math.isnan(value):
         raise ValueError("codegen.straight_line: a NaN constant has no C form here")
-    if value == int(value) and abs(value) < 1e15:
+    if value == int(value) and -2**63 <= value < 2**63:
         return f"{int(value)}."
     return f"{value:.16e}"
 
@@ -115,8 +116,16 @@ def body(function: ca.Function, arguments: list[str] | None = None,
 
     ``arguments``/``results``: the C pointer of each input/output (default
     ``arg[i]``/``res[i]``); ``real_type``: the C type of a real; ``helpers``
-    False writes CasADi's helpers out (:data:`_EXPANDED`) instead of calling them.
+    False writes CasADi's helpers out (:data:`_EXPANDED`) instead of calling
+    them, and an infinity as ``INFINITY`` (<math.h>) instead of the
+    ``casadi_inf`` of CasADi's file.  Every output must be dense: the entries
+    a sparse one leaves out would stay unwritten in the caller's array.
     """
+    sparse = [function.name_out(i) for i in range(function.n_out())
+              if not function.sparsity_out(i).is_dense()]
+    if sparse:
+        raise ValueError(f"codegen.straight_line: {function.name()}: output "
+                         f"{', '.join(sparse)} is not dense (ca.densify it in the model)")
     arguments = arguments or [f"arg[{i}]" for i in range(function.n_in())]
     results = results or [f"res[{i}]" for i in range(function.n_out())]
     operations = {**_BINARY, **_UNARY, **({} if helpers else _EXPANDED)}
@@ -145,7 +154,7 @@ def body(function: ca.Function, arguments: list[str] | None = None,
         if operation == ca.OP_INPUT:
             return f"{arguments[datum[0]]}[{datum[1]}]"
         if operation == ca.OP_CONST:
-            return _literal(datum)
+            return _literal(datum, "casadi_inf" if helpers else "INFINITY")
         if operation == ca.OP_NOT:
             return f"(!{truth(operands[0])})"
         if operation in _LOGICAL:

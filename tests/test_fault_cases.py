@@ -351,7 +351,7 @@ def test_fault_cases_c_api_null_output_and_negative_gamma0(precision, tmp_path):
                     "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
                     str(tmp_path / "main.c"),
                     *[str(generated / name) for name in ("wmr_asmc_controller.c",
-                                                          "wmr_controller.c", "wmr_asmc_step.c")],
+                                                          "wmr_controller.c")],
                     "-lm", "-o", str(binary)], check=True)
     done = subprocess.run([str(binary)], capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stderr

@@ -2,8 +2,8 @@
 
 One :class:`Check` per (controller kind, precision, API function): the driver
 of :mod:`verify.driver` is written into a folder, EVA runs from the function's
-entry point over the driver, ``wmr_<kind>_controller.c``,
-``wmr_controller.c`` and ``wmr_<kind>_step.c`` of ``generated/<precision>/``,
+entry point over the driver, ``wmr_<kind>_controller.c`` (which holds the
+step's statements inline) and ``wmr_controller.c`` of ``generated/<precision>/``,
 and the check passes only with 0 alarms, every ACSL property proved, the
 analysis complete, and every path marker (success and fault) reached.
 """
@@ -72,8 +72,7 @@ def sources(kind: str, precision: str, driver: Path, generated: Path = GENERATED
     """(C sources, include folders) of one kind and precision; writes the driver first."""
     built = Path(generated) / precision
     driver.write_text(driver_source(kind, PRECISIONS[precision]))
-    files = [driver, built / f"wmr_{kind}_controller.c", built / "wmr_controller.c",
-             built / f"wmr_{kind}_step.c"]
+    files = [driver, built / f"wmr_{kind}_controller.c", built / "wmr_controller.c"]
     return files, [built, Path(generated)]
 
 

@@ -12,8 +12,8 @@
  *
  *   cc -std=c99 -O2 -Igenerated/double examples/c/main.c \
  *      generated/double/wmr_controller.c generated/double/wmr_asmc_controller.c \
- *      generated/double/wmr_asmc_step.c generated/double/wmr_plant_rk4.c \
- *      generated/double/wmr_reference_line.c -lm -o example_c && ./example_c
+ *      generated/double/wmr_plant_rk4.c generated/double/wmr_reference_line.c \
+ *      -lm -o example_c && ./example_c
  *
  * Prints the tracking error and the largest voltage; exits 1 if a step
  * faulted or the robot did not converge onto the line. */

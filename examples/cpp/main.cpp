@@ -8,8 +8,7 @@
 // program reads its sensors instead.
 //
 //   cc -std=c99 -O2 -c generated/float/wmr_controller.c generated/float/wmr_asmc_controller.c
-//      generated/float/wmr_asmc_step.c generated/float/wmr_plant_rk4.c
-//      generated/float/wmr_reference_line.c      (one command)
+//      generated/float/wmr_plant_rk4.c generated/float/wmr_reference_line.c      (one command)
 //   c++ -std=c++11 -O2 -Igenerated/float examples/cpp/main.cpp wmr_*.o -lm -o example_cpp
 //   ./example_cpp
 //

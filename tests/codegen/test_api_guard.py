@@ -389,7 +389,7 @@ def test_hardening_c_api_wiped_parameter_copy_is_refused(precision, tmp_path):
     subprocess.run(["gcc", "-std=c99", "-Wall", "-Wextra", "-Werror", "-O2",
                     f"-I{GENERATED / precision}", str(tmp_path / "main.c"),
                     *[str(GENERATED / precision / name) for name in
-                      ("wmr_asmc_controller.c", "wmr_controller.c", "wmr_asmc_step.c")],
+                      ("wmr_asmc_controller.c", "wmr_controller.c")],
                     "-lm", "-o", str(binary)], check=True)
     done = subprocess.run([str(binary)], capture_output=True, text=True, check=True, timeout=30)
     status, zero_output, seeded = (int(word) for word in done.stdout.split())

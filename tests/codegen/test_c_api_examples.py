@@ -24,7 +24,7 @@ from wmr_asmc.model import config
 REPOSITORY = tree.REPOSITORY
 EXAMPLES = REPOSITORY / "examples"
 #: The generated sources the examples use, as the examples' comments list them.
-SOURCES = ["wmr_controller.c", "wmr_asmc_controller.c", "wmr_asmc_step.c", "wmr_plant_rk4.c",
+SOURCES = ["wmr_controller.c", "wmr_asmc_controller.c", "wmr_plant_rk4.c",
            "wmr_reference_line.c"]
 TOOLCHAINS = {"gnu": ("gcc", "g++"), "llvm": ("clang", "clang++")}
 PRECISIONS = ("double", "float")

@@ -39,15 +39,36 @@ def _function() -> ca.Function:
         a ** 2 + 2 * b - a / b,
         ca.if_else(a < b, 1, 0) * c,
         ca.if_else(c > 1, ca.inf, -c),
+        # A whole number past 2^57: its decimal form decides the float it rounds to.
+        a * 324608972487131136.0,
     ]
     return ca.Function(NAME, [x], [ca.vertcat(*outputs)], ["x"], ["y"])
 
 
-def _program(function, precision: str, straight: bool, folder):
-    sources = emit.function_sources(function, PRECISIONS[precision], straight=straight)
+def _inline_source(function, precision: str) -> str:
+    """The inline print (the typed step's), behind CasADi's entry-point signature."""
+    chosen = PRECISIONS[precision]
+    real = chosen.c_type
+    text = straight_line.inline_function(function, real)
+    include = "#include <math.h>\n"
+    if chosen.math_suffix:
+        text = emit.to_float(text, NAME, chosen.own_math)
+        include += f'#include "{chosen.own_math_header}"\n'
+    return (include + text
+            + f"int {NAME}(const {real} **arg, {real} **res, int *iw, {real} *w, int mem);\n"
+            + f"int {NAME}(const {real} **arg, {real} **res, int *iw, {real} *w, int mem)\n"
+            + f"{{\n    (void)iw; (void)w; (void)mem;\n    return {NAME}_inline(arg[0], res[0]);\n}}\n")
+
+
+def _program(function, precision: str, form: str, folder):
     folder.mkdir()
-    for name, text in sources.items():
-        (folder / name).write_text(text)
+    if form == "inline":
+        (folder / f"{NAME}.c").write_text(_inline_source(function, precision))
+    else:
+        sources = emit.function_sources(function, PRECISIONS[precision],
+                                        straight=form == "straight")
+        for name, text in sources.items():
+            (folder / name).write_text(text)
     flags = (f"-DFUNCTION={NAME}", f"-DINPUTS={function.numel_in(0)}",
              f"-DOUTPUTS={function.numel_out(0)}", f"-I{folder}")
     return build.compile_program(HARNESS, [folder / f"{NAME}.c"], folder / "check", precision,
@@ -67,23 +88,25 @@ def _bits(values: np.ndarray) -> np.ndarray:
     return unsigned
 
 
+@pytest.mark.parametrize("form", ["straight", "inline"])
 @pytest.mark.parametrize("precision", ["double", "float"])
-def test_straight_line_same_bits_as_casadi_statements(precision, tmp_path):
+def test_straight_line_same_bits_as_casadi_statements(precision, form, tmp_path):
+    """The print of CasADi's file (``straight``) and the typed step's inline
+    function (``inline``: helpers written out, INFINITY) against CasADi's own."""
     function = emit.compress(_function())
     inputs = _values(precision)
     outputs = {}
-    for straight in (True, False):
-        program = _program(function, precision, straight, tmp_path / f"straight_{straight}")
+    for name in (form, "casadi"):
+        program = _program(function, precision, name, tmp_path / name)
         done = subprocess.run([str(program)], input=inputs.tobytes(), capture_output=True,
                               check=True)
-        outputs[straight] = np.frombuffer(done.stdout, dtype=inputs.dtype).reshape(
-            len(inputs), -1)
-    assert outputs[True].shape == (len(inputs), function.numel_out(0))
-    differing = np.argwhere(_bits(outputs[True]) != _bits(outputs[False]))
-    assert not len(differing), [(inputs[row].tolist(), column, outputs[True][row, column],
-                                 outputs[False][row, column]) for row, column in differing[:5]]
+        outputs[name] = np.frombuffer(done.stdout, dtype=inputs.dtype).reshape(len(inputs), -1)
+    assert outputs[form].shape == (len(inputs), function.numel_out(0))
+    differing = np.argwhere(_bits(outputs[form]) != _bits(outputs["casadi"]))
+    assert not len(differing), [(inputs[row].tolist(), column, outputs[form][row, column],
+                                 outputs["casadi"][row, column]) for row, column in differing[:5]]
     # The cases the printer changes are all reached: a -0 in, both NaN and non-NaN out.
-    assert np.isnan(outputs[False]).any() and (outputs[False] == 0).any()
+    assert np.isnan(outputs["casadi"]).any() and (outputs["casadi"] == 0).any()
 
 
 def test_straight_line_merges_the_halves_of_an_if_else():
@@ -95,3 +118,12 @@ def test_straight_line_refuses_an_operation_it_cannot_print():
     x = ca.SX.sym("x")
     with pytest.raises(ValueError, match="OP_TAN"):
         straight_line.body(ca.Function("f", [x], [ca.tan(x)]))
+
+
+def test_straight_line_refuses_a_sparse_output():
+    """A structural zero left out of an output would stay unwritten in the caller's array."""
+    t = ca.SX.sym("t")
+    sparse = ca.vertcat(t, ca.jacobian(ca.jacobian(2 * t, t), t))
+    assert not sparse.sparsity().is_dense()
+    with pytest.raises(ValueError, match="not dense"):
+        straight_line.body(ca.Function("f", [t], [sparse], ["t"], ["y"]))

@@ -77,7 +77,7 @@ def test_handwritten_asmc_step_matches_model_step(hw_step, preset, law):
 # generated/float), or "typed / hand-written guarded" compares unlike work.
 
 GUARDED_SRC = [SRC, MCU / "bench" / "handwritten" / "asmc_guarded.c"] + [
-    GENERATED / f"{name}.c" for name in ("wmr_asmc_controller", "wmr_controller", "wmr_asmc_step")]
+    GENERATED / f"{name}.c" for name in ("wmr_asmc_controller", "wmr_controller")]
 # Both steps on each row (16 inputs, its own WMR_NP_CONTROLLER parameters); per step: status,
 # then torque 2, voltage 2, surface 2, velocity_error 2, tracking_error 3,
 # saturated, the state after the call 4.
