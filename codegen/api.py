@@ -1,8 +1,10 @@
-"""The typed C API over the raw CasADi entry points ``wmr_<kind>_step``.
+"""The typed C API around the generated ``wmr_<kind>_step``.
 
 Templates ``codegen/templates/controller.*.j2``, ``input_guard.h.j2`` and
 ``kind_controller.*.j2``, filled per controller (:mod:`codegen.controllers`)
-and precision (:mod:`codegen.precision`).  The control law, the voltage
+and precision (:mod:`codegen.precision`).  The typed step holds the step's
+statements inline (:func:`codegen.straight_line.inline_function`, the same
+print as the raw entry point's).  The control law, the voltage
 limit, anti-windup and the Gamma_hat and integral bounds are all inside the
 generated ``wmr_<kind>_step`` (from the symbolic model); the API adds only
 what a symbolic Function cannot: input validation with a fault status, a
