@@ -3,7 +3,7 @@
 Templates ``codegen/templates/controller.*.j2``, ``input_guard.h.j2`` and
 ``kind_controller.*.j2``, filled per controller (:mod:`codegen.controllers`)
 and precision (:mod:`codegen.precision`).  The typed step holds the step's
-statements inline (:func:`codegen.straight_line.inline_function`, the same
+statements inline (:func:`codegen.emit.inline_function`, the same
 print as the raw entry point's).  The control law, the voltage
 limit, anti-windup and the Gamma_hat and integral bounds are all inside the
 generated ``wmr_<kind>_step`` (from the symbolic model); the API adds only
@@ -37,7 +37,7 @@ import math
 from wmr_asmc.model import config, functions, kinds, names, table
 from wmr_asmc.model import limits as input_limits
 
-from . import descriptions, emit, straight_line
+from . import descriptions, emit
 from .controllers import PRESET_TEXT, controller_text
 from .dimensions import enum_name
 from .precision import Precision
@@ -300,19 +300,11 @@ def _output_values(result: str) -> list[str]:
     return values
 
 
-def _step_inline(kind: str, precision: Precision) -> str:
-    """The step's statements as a static inline function of the typed step's file
-    (:func:`codegen.straight_line.inline_function`): no call, no pointer arrays."""
-    step = emit.compress(_step(kind))
-    text = straight_line.inline_function(step, precision.c_type)
-    if precision.math_suffix:
-        text = emit.to_float(text, f"wmr_{kind}_controller.c", precision.own_math)
-    return text
-
-
 def controller_files(kind: str, precision: Precision) -> dict[str, str]:
     """``wmr_<kind>_controller.h/.c`` for one controller and precision, with banners."""
-    step_inline = _step_inline(kind, precision)
+    # The step's statements as a static inline function of the typed step's
+    # file: no call, no pointer arrays.
+    step_inline = emit.inline_function(_step(kind), precision, f"wmr_{kind}_controller.c")
     text = controller_text(kind, names.CONTROLLER_STATE)
     gammas = [name for name in names.CONTROLLER_STATE if name.startswith("gamma")]
     if len(gammas) != 2 or not all(name.startswith(("integral", "gamma"))
@@ -338,8 +330,8 @@ def controller_files(kind: str, precision: Precision) -> dict[str, str]:
         "arguments": [_ARGUMENTS.get(name, name) for name in _INPUTS],
         "results": [_RESULTS.get(name, f"output->{name}") for name in functions.STEP_OUTPUTS],
         "step_inline": step_inline,
-        "own_math_header": precision.own_math_header if any(
-            f"{own}(" in step_inline for own in precision.own_math.values()) else None,
+        "own_math_header": (precision.own_math_header
+                            if emit.uses_own_math(step_inline, precision) else None),
         "output_sum": _output_values("output->"),
         "outputs_finite": [f"isfinite({v})" for v in _output_values("result->")],
     }

@@ -40,7 +40,7 @@ from .model_hash import FUNCTION_SOURCE
 __all__ = ["PRECISIONS", "FLOAT_MATH", "function_banner", "compress", "function_sources",
            "to_float", "mark_parameters_used", "inline_min_max",
            "use_arguments_directly", "include_own_header", "include_own_math",
-           "internal_helpers"]
+           "uses_own_math", "inline_function", "internal_helpers"]
 
 #: C99 <math.h> double function -> its float counterpart.
 FLOAT_MATH = {name: name + "f" for name in (
@@ -139,20 +139,14 @@ def _casadi_code(function: ca.Function, precision: Precision) -> tuple[str, str]
 
 def inline_min_max(source: str) -> str:
     """CasADi's casadi_fmin/fmax call the C99 libm fmin/fmax, which are real calls
-    on x86-64 and on the Cortex-M4 (no instruction without -ffinite-math-only).
-    The comparison form below has the same C99 semantics (a NaN argument yields
-    the other one) and inlines to a few instructions; only the sign of an
-    fmax(-0, +0) may differ, which C99 leaves unspecified anyway.  Each
-    comparison is its own conditional on x and y (ordered, then unordered:
-    a NaN), so a static analyser such as Frama-C EVA learns the bound from
-    it: fmin(x, limit) <= limit."""
-    for name, test in (("fmax", ">"), ("fmin", "<")):
+    on x86-64 and on the Cortex-M4 (no instruction without -ffinite-math-only):
+    they return :func:`codegen.straight_line.min_max` instead, which inlines
+    to a few instructions."""
+    for name in ("fmax", "fmin"):
         call = f"  return {name}(x, y);"
         if source.count(call) > 1:
             raise ValueError(f"codegen.emit: unexpected CasADi {name} template")
-        ordered = {">": "<=", "<": ">="}[test]
-        source = source.replace(
-            call, f"  return x {test} y ? x : (x {ordered} y ? y : (y != y ? x : y));")
+        source = source.replace(call, f"  return {straight_line.min_max(name, 'x', 'y')};")
     return source
 
 
@@ -189,10 +183,15 @@ def include_own_header(source: str, name: str) -> str:
     return source.replace(_VISIBILITY, render("own_header.c.j2", name=name) + _VISIBILITY)
 
 
+def uses_own_math(source: str, precision: Precision) -> bool:
+    """Whether ``source`` calls one of the build's own math functions."""
+    return any(re.search(rf"\b{own}\(", source) for own in precision.own_math.values())
+
+
 def include_own_math(source: str, precision: Precision, origin: str) -> str:
     """Include :attr:`Precision.own_math_header` after ``<math.h>`` where one of
     the build's own math functions is called."""
-    if not any(re.search(rf"\b{own}\(", source) for own in precision.own_math.values()):
+    if not uses_own_math(source, precision):
         return source
     if source.count(_MATH_INCLUDE) != 1:
         raise ValueError(f"codegen.emit: {origin}: CasADi layout changed (no single "
@@ -207,6 +206,13 @@ def internal_helpers(source: str) -> str:
     CasADi defines its helpers (``casadi_fmax``, ``casadi_fabs``, ...) with
     external linkage and no prototype; they are used only inside the file."""
     return _HELPER.sub(r"static \1", source)
+
+
+def inline_function(function: ca.Function, precision: Precision, origin: str) -> str:
+    """:func:`codegen.straight_line.inline_function` of ``function`` (compressed)
+    in ``precision``: float math all the way in the float build."""
+    text = straight_line.inline_function(compress(function), precision.c_type)
+    return to_float(text, origin, precision.own_math) if precision.math_suffix else text
 
 
 def function_sources(function: ca.Function, precision: Precision,

@@ -28,7 +28,7 @@ import math
 
 import casadi as ca
 
-__all__ = ["body", "replace_body", "inline_function"]
+__all__ = ["body", "replace_body", "inline_function", "min_max"]
 
 _BINARY = {ca.OP_ADD: "({0}+{1})", ca.OP_SUB: "({0}-{1})", ca.OP_MUL: "({0}*{1})",
            ca.OP_DIV: "({0}/{1})", ca.OP_FMIN: "casadi_fmin({0},{1})",
@@ -102,10 +102,23 @@ def _selections(nodes) -> dict[int, tuple[int, int, int]]:
     return found
 
 
-#: CasADi's helpers written out, for a body outside CasADi's file (which defines them):
-#: its casadi_fmin/fmax as codegen.emit.inline_min_max writes them, casadi_sq, casadi_fabs.
-_EXPANDED = {ca.OP_FMIN: "({0}<{1}?{0}:({0}>={1}?{1}:({1}!={1}?{0}:{1})))",
-             ca.OP_FMAX: "({0}>{1}?{0}:({0}<={1}?{1}:({1}!={1}?{0}:{1})))",
+def min_max(name: str, x: str, y: str) -> str:
+    """C99 ``fmin``/``fmax`` (``name``) of ``x`` and ``y`` as comparisons.
+
+    The same C99 semantics (a NaN argument yields the other one) without a
+    libm call; only the sign of an fmax(-0, +0) may differ, which C99 leaves
+    unspecified.  Each comparison is its own conditional on x and y (ordered,
+    then unordered: a NaN), so Frama-C EVA learns the bound from it:
+    fmin(x, limit) <= limit.  CasADi's helpers (:func:`codegen.emit.inline_min_max`)
+    and the inline print below both use it."""
+    test = {"fmax": ">", "fmin": "<"}[name]
+    ordered = {">": "<=", "<": ">="}[test]
+    return f"{x} {test} {y} ? {x} : ({x} {ordered} {y} ? {y} : ({y} != {y} ? {x} : {y}))"
+
+
+#: CasADi's helpers written out, for a body outside CasADi's file (which defines them).
+_EXPANDED = {ca.OP_FMIN: f"({min_max('fmin', '{0}', '{1}')})",
+             ca.OP_FMAX: f"({min_max('fmax', '{0}', '{1}')})",
              ca.OP_SQ: "({0}*{0})", ca.OP_FABS: "fabs({0})"}
 
 

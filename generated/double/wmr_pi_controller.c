@@ -128,8 +128,8 @@ static inline int wmr_pi_step_inline(const double pose[3], const double velocity
   const int b108=(b002&&b107);
   const double v109=(v006/v003);
   const double v110=(-v001);
-  const double v111=(v105>v110?v105:(v105<=v110?v110:(v110!=v110?v105:v110)));
-  const double v112=(v111<v001?v111:(v111>=v001?v001:(v001!=v001?v111:v001)));
+  const double v111=(v105 > v110 ? v105 : (v105 <= v110 ? v110 : (v110 != v110 ? v105 : v110)));
+  const double v112=(v111 < v001 ? v111 : (v111 >= v001 ? v001 : (v001 != v001 ? v111 : v001)));
   const double v113=(v112-v104);
   const double v114=(v109*v113);
   const double v118=(b108?(v114+0.):(v096+0.));
@@ -143,8 +143,8 @@ static inline int wmr_pi_step_inline(const double pose[3], const double velocity
   const double v125=fabs(v124);
   const int b126=(v001<v125);
   const int b127=(b002&&b126);
-  const double v128=(v124>v110?v124:(v124<=v110?v110:(v110!=v110?v124:v110)));
-  const double v129=(v128<v001?v128:(v128>=v001?v001:(v001!=v001?v128:v001)));
+  const double v128=(v124 > v110 ? v124 : (v124 <= v110 ? v110 : (v110 != v110 ? v124 : v110)));
+  const double v129=(v128 < v001 ? v128 : (v128 >= v001 ? v001 : (v001 != v001 ? v128 : v001)));
   const double v130=(v129-v123);
   const double v131=(v109*v130);
   const double v135=(b127?(v131+0.):(v119+0.));
@@ -165,8 +165,8 @@ static inline int wmr_pi_step_inline(const double pose[3], const double velocity
   const double v152=(b149?v151:0);
   const double v153=(v056+v152);
   const double v154=(-v143);
-  const double v155=(v153>v154?v153:(v153<=v154?v154:(v154!=v154?v153:v154)));
-  const double v156=(v155<v143?v155:(v155>=v143?v143:(v143!=v143?v155:v143)));
+  const double v155=(v153 > v154 ? v153 : (v153 <= v154 ? v154 : (v154 != v154 ? v153 : v154)));
+  const double v156=(v155 < v143 ? v155 : (v155 >= v143 ? v143 : (v143 != v143 ? v155 : v143)));
   const double v160=(b144?(v156+0.):(v153+0.));
   state_next[0]=v160;
   const double v161=parameters[21];
@@ -175,8 +175,8 @@ static inline int wmr_pi_step_inline(const double pose[3], const double velocity
   const double v164=(b149?v163:0);
   const double v165=(v092+v164);
   const double v166=(-v161);
-  const double v167=(v165>v166?v165:(v165<=v166?v166:(v166!=v166?v165:v166)));
-  const double v168=(v167<v161?v167:(v167>=v161?v161:(v161!=v161?v167:v161)));
+  const double v167=(v165 > v166 ? v165 : (v165 <= v166 ? v166 : (v166 != v166 ? v165 : v166)));
+  const double v168=(v167 < v161 ? v167 : (v167 >= v161 ? v161 : (v161 != v161 ? v167 : v161)));
   const double v172=(b162?(v168+0.):(v165+0.));
   state_next[1]=v172;
   const double v173=state[2];

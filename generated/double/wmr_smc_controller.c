@@ -79,9 +79,9 @@ static inline int wmr_smc_step_inline(const double pose[3], const double velocit
   const double v059=parameters[13];
   const double v060=(v058/v059);
   const double v061=-1.;
-  const double v062=(v060>v061?v060:(v060<=v061?v061:(v061!=v061?v060:v061)));
+  const double v062=(v060 > v061 ? v060 : (v060 <= v061 ? v061 : (v061 != v061 ? v060 : v061)));
   const double v063=1.;
-  const double v064=(v062<v063?v062:(v062>=v063?v063:(v063!=v063?v062:v063)));
+  const double v064=(v062 < v063 ? v062 : (v062 >= v063 ? v063 : (v063 != v063 ? v062 : v063)));
   const double v065=(v055*v064);
   const double v066=(v054+v065);
   const double v067=(v012*v066);
@@ -120,8 +120,8 @@ static inline int wmr_smc_step_inline(const double pose[3], const double velocit
   const double v100=(v046*v099);
   const double v101=(v095+v100);
   const double v102=(v101/v059);
-  const double v103=(v102>v061?v102:(v102<=v061?v061:(v061!=v061?v102:v061)));
-  const double v104=(v103<v063?v103:(v103>=v063?v063:(v063!=v063?v103:v063)));
+  const double v103=(v102 > v061 ? v102 : (v102 <= v061 ? v061 : (v061 != v061 ? v102 : v061)));
+  const double v104=(v103 < v063 ? v103 : (v103 >= v063 ? v063 : (v063 != v063 ? v103 : v063)));
   const double v105=(v098*v104);
   const double v106=(v097+v105);
   const double v107=(v071*v106);
@@ -140,8 +140,8 @@ static inline int wmr_smc_step_inline(const double pose[3], const double velocit
   const int b120=(b002&&b119);
   const double v121=(v006/v003);
   const double v122=(-v001);
-  const double v123=(v117>v122?v117:(v117<=v122?v122:(v122!=v122?v117:v122)));
-  const double v124=(v123<v001?v123:(v123>=v001?v001:(v001!=v001?v123:v001)));
+  const double v123=(v117 > v122 ? v117 : (v117 <= v122 ? v122 : (v122 != v122 ? v117 : v122)));
+  const double v124=(v123 < v001 ? v123 : (v123 >= v001 ? v001 : (v001 != v001 ? v123 : v001)));
   const double v125=(v124-v116);
   const double v126=(v121*v125);
   const double v130=(b120?(v126+0.):(v108+0.));
@@ -155,8 +155,8 @@ static inline int wmr_smc_step_inline(const double pose[3], const double velocit
   const double v137=fabs(v136);
   const int b138=(v001<v137);
   const int b139=(b002&&b138);
-  const double v140=(v136>v122?v136:(v136<=v122?v122:(v122!=v122?v136:v122)));
-  const double v141=(v140<v001?v140:(v140>=v001?v001:(v001!=v001?v140:v001)));
+  const double v140=(v136 > v122 ? v136 : (v136 <= v122 ? v122 : (v122 != v122 ? v136 : v122)));
+  const double v141=(v140 < v001 ? v140 : (v140 >= v001 ? v001 : (v001 != v001 ? v140 : v001)));
   const double v142=(v141-v135);
   const double v143=(v121*v142);
   const double v147=(b139?(v143+0.):(v131+0.));
@@ -177,8 +177,8 @@ static inline int wmr_smc_step_inline(const double pose[3], const double velocit
   const double v164=(b161?v163:0);
   const double v165=(v056+v164);
   const double v166=(-v155);
-  const double v167=(v165>v166?v165:(v165<=v166?v166:(v166!=v166?v165:v166)));
-  const double v168=(v167<v155?v167:(v167>=v155?v155:(v155!=v155?v167:v155)));
+  const double v167=(v165 > v166 ? v165 : (v165 <= v166 ? v166 : (v166 != v166 ? v165 : v166)));
+  const double v168=(v167 < v155 ? v167 : (v167 >= v155 ? v155 : (v155 != v155 ? v167 : v155)));
   const double v172=(b156?(v168+0.):(v165+0.));
   state_next[0]=v172;
   const double v173=parameters[21];
@@ -187,8 +187,8 @@ static inline int wmr_smc_step_inline(const double pose[3], const double velocit
   const double v176=(b161?v175:0);
   const double v177=(v099+v176);
   const double v178=(-v173);
-  const double v179=(v177>v178?v177:(v177<=v178?v178:(v178!=v178?v177:v178)));
-  const double v180=(v179<v173?v179:(v179>=v173?v173:(v173!=v173?v179:v173)));
+  const double v179=(v177 > v178 ? v177 : (v177 <= v178 ? v178 : (v178 != v178 ? v177 : v178)));
+  const double v180=(v179 < v173 ? v179 : (v179 >= v173 ? v173 : (v173 != v173 ? v179 : v173)));
   const double v184=(b174?(v180+0.):(v177+0.));
   state_next[1]=v184;
   const double v185=state[2];

@@ -129,8 +129,8 @@ static inline int wmr_pi_step_inline(const float pose[3], const float velocity[2
   const int b108=(b002&&b107);
   const float v109=(v006/v003);
   const float v110=(-v001);
-  const float v111=(v105>v110?v105:(v105<=v110?v110:(v110!=v110?v105:v110)));
-  const float v112=(v111<v001?v111:(v111>=v001?v001:(v001!=v001?v111:v001)));
+  const float v111=(v105 > v110 ? v105 : (v105 <= v110 ? v110 : (v110 != v110 ? v105 : v110)));
+  const float v112=(v111 < v001 ? v111 : (v111 >= v001 ? v001 : (v001 != v001 ? v111 : v001)));
   const float v113=(v112-v104);
   const float v114=(v109*v113);
   const float v118=(b108?(v114+0.f):(v096+0.f));
@@ -144,8 +144,8 @@ static inline int wmr_pi_step_inline(const float pose[3], const float velocity[2
   const float v125=fabsf(v124);
   const int b126=(v001<v125);
   const int b127=(b002&&b126);
-  const float v128=(v124>v110?v124:(v124<=v110?v110:(v110!=v110?v124:v110)));
-  const float v129=(v128<v001?v128:(v128>=v001?v001:(v001!=v001?v128:v001)));
+  const float v128=(v124 > v110 ? v124 : (v124 <= v110 ? v110 : (v110 != v110 ? v124 : v110)));
+  const float v129=(v128 < v001 ? v128 : (v128 >= v001 ? v001 : (v001 != v001 ? v128 : v001)));
   const float v130=(v129-v123);
   const float v131=(v109*v130);
   const float v135=(b127?(v131+0.f):(v119+0.f));
@@ -166,8 +166,8 @@ static inline int wmr_pi_step_inline(const float pose[3], const float velocity[2
   const float v152=(b149?v151:0);
   const float v153=(v056+v152);
   const float v154=(-v143);
-  const float v155=(v153>v154?v153:(v153<=v154?v154:(v154!=v154?v153:v154)));
-  const float v156=(v155<v143?v155:(v155>=v143?v143:(v143!=v143?v155:v143)));
+  const float v155=(v153 > v154 ? v153 : (v153 <= v154 ? v154 : (v154 != v154 ? v153 : v154)));
+  const float v156=(v155 < v143 ? v155 : (v155 >= v143 ? v143 : (v143 != v143 ? v155 : v143)));
   const float v160=(b144?(v156+0.f):(v153+0.f));
   state_next[0]=v160;
   const float v161=parameters[21];
@@ -176,8 +176,8 @@ static inline int wmr_pi_step_inline(const float pose[3], const float velocity[2
   const float v164=(b149?v163:0);
   const float v165=(v092+v164);
   const float v166=(-v161);
-  const float v167=(v165>v166?v165:(v165<=v166?v166:(v166!=v166?v165:v166)));
-  const float v168=(v167<v161?v167:(v167>=v161?v161:(v161!=v161?v167:v161)));
+  const float v167=(v165 > v166 ? v165 : (v165 <= v166 ? v166 : (v166 != v166 ? v165 : v166)));
+  const float v168=(v167 < v161 ? v167 : (v167 >= v161 ? v161 : (v161 != v161 ? v167 : v161)));
   const float v172=(b162?(v168+0.f):(v165+0.f));
   state_next[1]=v172;
   const float v173=state[2];

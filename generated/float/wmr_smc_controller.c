@@ -80,9 +80,9 @@ static inline int wmr_smc_step_inline(const float pose[3], const float velocity[
   const float v059=parameters[13];
   const float v060=(v058/v059);
   const float v061=-1.f;
-  const float v062=(v060>v061?v060:(v060<=v061?v061:(v061!=v061?v060:v061)));
+  const float v062=(v060 > v061 ? v060 : (v060 <= v061 ? v061 : (v061 != v061 ? v060 : v061)));
   const float v063=1.f;
-  const float v064=(v062<v063?v062:(v062>=v063?v063:(v063!=v063?v062:v063)));
+  const float v064=(v062 < v063 ? v062 : (v062 >= v063 ? v063 : (v063 != v063 ? v062 : v063)));
   const float v065=(v055*v064);
   const float v066=(v054+v065);
   const float v067=(v012*v066);
@@ -121,8 +121,8 @@ static inline int wmr_smc_step_inline(const float pose[3], const float velocity[
   const float v100=(v046*v099);
   const float v101=(v095+v100);
   const float v102=(v101/v059);
-  const float v103=(v102>v061?v102:(v102<=v061?v061:(v061!=v061?v102:v061)));
-  const float v104=(v103<v063?v103:(v103>=v063?v063:(v063!=v063?v103:v063)));
+  const float v103=(v102 > v061 ? v102 : (v102 <= v061 ? v061 : (v061 != v061 ? v102 : v061)));
+  const float v104=(v103 < v063 ? v103 : (v103 >= v063 ? v063 : (v063 != v063 ? v103 : v063)));
   const float v105=(v098*v104);
   const float v106=(v097+v105);
   const float v107=(v071*v106);
@@ -141,8 +141,8 @@ static inline int wmr_smc_step_inline(const float pose[3], const float velocity[
   const int b120=(b002&&b119);
   const float v121=(v006/v003);
   const float v122=(-v001);
-  const float v123=(v117>v122?v117:(v117<=v122?v122:(v122!=v122?v117:v122)));
-  const float v124=(v123<v001?v123:(v123>=v001?v001:(v001!=v001?v123:v001)));
+  const float v123=(v117 > v122 ? v117 : (v117 <= v122 ? v122 : (v122 != v122 ? v117 : v122)));
+  const float v124=(v123 < v001 ? v123 : (v123 >= v001 ? v001 : (v001 != v001 ? v123 : v001)));
   const float v125=(v124-v116);
   const float v126=(v121*v125);
   const float v130=(b120?(v126+0.f):(v108+0.f));
@@ -156,8 +156,8 @@ static inline int wmr_smc_step_inline(const float pose[3], const float velocity[
   const float v137=fabsf(v136);
   const int b138=(v001<v137);
   const int b139=(b002&&b138);
-  const float v140=(v136>v122?v136:(v136<=v122?v122:(v122!=v122?v136:v122)));
-  const float v141=(v140<v001?v140:(v140>=v001?v001:(v001!=v001?v140:v001)));
+  const float v140=(v136 > v122 ? v136 : (v136 <= v122 ? v122 : (v122 != v122 ? v136 : v122)));
+  const float v141=(v140 < v001 ? v140 : (v140 >= v001 ? v001 : (v001 != v001 ? v140 : v001)));
   const float v142=(v141-v135);
   const float v143=(v121*v142);
   const float v147=(b139?(v143+0.f):(v131+0.f));
@@ -178,8 +178,8 @@ static inline int wmr_smc_step_inline(const float pose[3], const float velocity[
   const float v164=(b161?v163:0);
   const float v165=(v056+v164);
   const float v166=(-v155);
-  const float v167=(v165>v166?v165:(v165<=v166?v166:(v166!=v166?v165:v166)));
-  const float v168=(v167<v155?v167:(v167>=v155?v155:(v155!=v155?v167:v155)));
+  const float v167=(v165 > v166 ? v165 : (v165 <= v166 ? v166 : (v166 != v166 ? v165 : v166)));
+  const float v168=(v167 < v155 ? v167 : (v167 >= v155 ? v155 : (v155 != v155 ? v167 : v155)));
   const float v172=(b156?(v168+0.f):(v165+0.f));
   state_next[0]=v172;
   const float v173=parameters[21];
@@ -188,8 +188,8 @@ static inline int wmr_smc_step_inline(const float pose[3], const float velocity[
   const float v176=(b161?v175:0);
   const float v177=(v099+v176);
   const float v178=(-v173);
-  const float v179=(v177>v178?v177:(v177<=v178?v178:(v178!=v178?v177:v178)));
-  const float v180=(v179<v173?v179:(v179>=v173?v173:(v173!=v173?v179:v173)));
+  const float v179=(v177 > v178 ? v177 : (v177 <= v178 ? v178 : (v178 != v178 ? v177 : v178)));
+  const float v180=(v179 < v173 ? v179 : (v179 >= v173 ? v173 : (v173 != v173 ? v179 : v173)));
   const float v184=(b174?(v180+0.f):(v177+0.f));
   state_next[1]=v184;
   const float v185=state[2];

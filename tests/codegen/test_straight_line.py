@@ -49,10 +49,9 @@ def _inline_source(function, precision: str) -> str:
     """The inline print (the typed step's), behind CasADi's entry-point signature."""
     chosen = PRECISIONS[precision]
     real = chosen.c_type
-    text = straight_line.inline_function(function, real)
+    text = emit.inline_function(function, chosen, NAME)
     include = "#include <math.h>\n"
-    if chosen.math_suffix:
-        text = emit.to_float(text, NAME, chosen.own_math)
+    if emit.uses_own_math(text, chosen):
         include += f'#include "{chosen.own_math_header}"\n'
     return (include + text
             + f"int {NAME}(const {real} **arg, {real} **res, int *iw, {real} *w, int mem);\n"
