@@ -41,6 +41,8 @@ class Precision:
     strict_flags: tuple[str, ...]
     #: C99 math function -> the build's own, inline in :attr:`own_math_header`
     #: (float: sin, cos and floor, codegen/float_math.py); the others are libm's.
+    #: The double build has none: its period then rounds every sine as CasADi's
+    #: own evaluation does, and the tests compare the two to the bit.
     own_math: dict[str, str] = field(default_factory=dict, hash=False)
     #: The generated header that defines :attr:`own_math` ("" if none).
     own_math_header: str = ""
