@@ -42,6 +42,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import csv
+import ctypes
 import io
 import math
 import os
@@ -161,8 +162,6 @@ def own_sine_copy(folder: Path) -> Path:
 
 def largest_error() -> tuple[float, float]:
     """max |own - libm| of the sine and of the cosine on the grid (none is above 1)."""
-    import ctypes
-
     library = shared_library("double_sine", "grid", _GRID)
     if library is None:
         raise SystemExit("bench/double_sine.py: no C compiler")
