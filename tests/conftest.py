@@ -1,11 +1,14 @@
-"""Shared fixtures: one simulation per configuration per session, and the
-hand-written numpy transcription of docs/model.md (bench/numpy_baseline.py)."""
+"""Shared fixtures: one simulation per configuration per session, the
+hand-written numpy transcription of docs/model.md (bench/numpy_baseline.py),
+and the EVA proof of the whole typed C API, started as soon as collection ends."""
 
 from __future__ import annotations
 
 import functools
 import importlib.util
+import shutil
 import sys
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -52,3 +55,40 @@ def numpy_baseline():
     sys.modules[spec.name] = module          # dataclasses look their module up there
     spec.loader.exec_module(module)
     return module
+
+
+# -- the EVA proof of the whole typed C API, in the background -------------
+
+#: The test that needs every EVA check (tests/verify/test_eva.py).
+_EVA_TEST = "test_verify_eva_every_function_of_every_kind_and_precision_is_proved"
+#: ``verify.run.start_all``'s waiting function, once started.
+_EVA = {}
+
+
+def pytest_collection_modifyitems(session, config, items):
+    """Start the EVA proof when the run includes the test that needs it.
+
+    The proof is minutes of Frama-C, one analysis at a time, while the rest
+    of the suite runs one test at a time: started here it has the second core
+    to itself, and it is done before its test is reached instead of adding its
+    minutes to the suite's wall time."""
+    if any(item.name == _EVA_TEST for item in items):
+        from wmr_asmc.verify import run
+
+        folder = Path(tempfile.mkdtemp(prefix="wmr-asmc-eva-"))
+        config.add_cleanup(lambda: shutil.rmtree(folder, ignore_errors=True))
+        # One analysis at a time beside other tests (they keep the other core
+        # busy); two when the run holds only tests/verify.
+        alone = all("verify" in item.path.parts for item in items)
+        _EVA["wait"] = run.start_all(folder, jobs=2 if alone else 1)
+
+
+@pytest.fixture(scope="session")
+def eva_checks(tmp_path_factory):
+    """Every ``verify.run.Check`` of the typed C API (every kind, precision and
+    function), from the analyses started at the end of collection if they were."""
+    if "wait" in _EVA:
+        return _EVA["wait"]()
+    from wmr_asmc.verify import run
+
+    return run.check_all(tmp_path_factory.mktemp("eva"), jobs=2)

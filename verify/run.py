@@ -14,6 +14,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable
 
 from wmr_asmc.codegen.precision import PRECISIONS
 from wmr_asmc.codegen.tree import GENERATED
@@ -22,7 +23,7 @@ from wmr_asmc.model.controller import CONTROLLERS
 from . import eva
 from .driver import ENTRY_POINTS, driver_source
 
-__all__ = ["MARKERS", "Check", "sources", "check", "check_all"]
+__all__ = ["MARKERS", "Check", "sources", "check", "start_all", "check_all"]
 
 #: API function -> the path markers its entry point must reach.
 MARKERS = {"init": {"ok", "fault"}, "reset": {"ok", "fault"}, "step": {"ok", "fault"},
@@ -79,22 +80,51 @@ def sources(kind: str, precision: str, driver: Path, generated: Path = GENERATED
 def check(kind: str, precision: str, function: str, folder: Path,
           generated: Path = GENERATED) -> Check:
     """EVA on ``function`` of ``wmr_<kind>_controller`` in ``precision``."""
-    name = f"{kind}_{precision}_{ENTRY_POINTS[function]}"
-    files, include = sources(kind, precision, Path(folder) / f"{name}.c", generated)
+    files, include = sources(kind, precision, _driver(kind, precision, function, folder),
+                             generated)
+    return _analysed(kind, precision, function, files, include, folder)
+
+
+def _driver(kind: str, precision: str, function: str, folder: Path) -> Path:
+    return Path(folder) / f"{kind}_{precision}_{ENTRY_POINTS[function]}.c"
+
+
+def _analysed(kind: str, precision: str, function: str, files: list[Path],
+              include: list[Path], folder: Path) -> Check:
+    """EVA from ``function``'s entry point over ``files`` (its driver written);
+    the log beside the driver."""
     start = time.monotonic()
     verdict, log = eva.analyse(files, include, ENTRY_POINTS[function])
-    (Path(folder) / f"{name}.log").write_text(log)
+    _driver(kind, precision, function, folder).with_suffix(".log").write_text(log)
     return Check(kind, precision, function, verdict, time.monotonic() - start)
+
+
+def start_all(folder: Path, kinds=CONTROLLERS, precisions=tuple(PRECISIONS),
+              functions=tuple(ENTRY_POINTS), generated: Path = GENERATED,
+              jobs: int = 2) -> Callable[[], list[Check]]:
+    """Every (kind, precision, function) started, ``jobs`` EVA runs at a time in
+    threads of their own; returns the function that waits for the checks (in
+    the order of ``kinds``, ``precisions``, ``functions``).
+
+    Every driver is written before this returns, in the caller's thread: the
+    drivers are built from CasADi Functions, so CasADi is used from one thread
+    only, and the threads run nothing but Frama-C.  A caller can go on with
+    other work while the analyses run (the test suite does, on a second core).
+    """
+    cases = [(kind, precision, function) for kind in kinds for precision in precisions
+             for function in functions]
+    Path(folder).mkdir(parents=True, exist_ok=True)
+    prepared = [(case, sources(case[0], case[1], _driver(*case, folder), generated))
+                for case in cases]
+    pool = ThreadPoolExecutor(max_workers=max(1, jobs))
+    futures = [pool.submit(_analysed, *case, files, include, folder)
+               for case, (files, include) in prepared]
+    pool.shutdown(wait=False)
+    return lambda: [future.result() for future in futures]
 
 
 def check_all(folder: Path, kinds=CONTROLLERS, precisions=tuple(PRECISIONS),
               functions=tuple(ENTRY_POINTS), generated: Path = GENERATED,
               jobs: int = 2) -> list[Check]:
     """Every (kind, precision, function) checked, ``jobs`` EVA runs at a time."""
-    cases = [(kind, precision, function) for kind in kinds for precision in precisions
-             for function in functions]
-    Path(folder).mkdir(parents=True, exist_ok=True)
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        futures = [pool.submit(check, kind, precision, function, folder, generated)
-                   for kind, precision, function in cases]
-        return [future.result() for future in futures]
+    return start_all(folder, kinds, precisions, functions, generated, jobs)()

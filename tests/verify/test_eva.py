@@ -23,20 +23,15 @@ from wmr_asmc.verify import command, run
 from wmr_asmc.verify.driver import ENTRY_POINTS
 
 
-@pytest.fixture(scope="module")
-def checks(tmp_path_factory):
-    return run.check_all(tmp_path_factory.mktemp("eva"), jobs=2)
-
-
-def test_verify_eva_every_function_of_every_kind_and_precision_is_proved(checks):
-    assert {(c.kind, c.precision, c.function) for c in checks} == {
+def test_verify_eva_every_function_of_every_kind_and_precision_is_proved(eva_checks):
+    assert {(c.kind, c.precision, c.function) for c in eva_checks} == {
         (kind, precision, function) for kind in CONTROLLERS
         for precision in ("double", "float") for function in ENTRY_POINTS}
     failures = [f"{c.kind} {c.precision} {c.function}: " + "; ".join(c.problems)
-                for c in checks if c.problems]
+                for c in eva_checks if c.problems]
     assert not failures, "\n".join(failures)
     # Each function's properties were checked, not merely absent.
-    assert all(c.verdict.total > 0 and c.verdict.statements[0] > 0 for c in checks)
+    assert all(c.verdict.total > 0 and c.verdict.statements[0] > 0 for c in eva_checks)
 
 
 def _parameter_argument(name: str) -> str:
