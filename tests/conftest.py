@@ -61,7 +61,7 @@ def numpy_baseline():
 
 #: The test that needs every EVA check (tests/verify/test_eva.py).
 _EVA_TEST = "test_verify_eva_every_function_of_every_kind_and_precision_is_proved"
-#: ``verify.run.start_all``'s waiting function, once started.
+#: ``verify.run.start_all``'s analyses, once started.
 _EVA = {}
 
 
@@ -80,15 +80,19 @@ def pytest_collection_modifyitems(session, config, items):
         # One analysis at a time beside other tests (they keep the other core
         # busy); two when the run holds only tests/verify.
         alone = all("verify" in item.path.parts for item in items)
-        _EVA["wait"] = run.start_all(folder, jobs=2 if alone else 1)
+        started = run.start_all(folder, jobs=2 if alone else 1)
+        # Cleanups run last first: an interrupted run drops the analyses not
+        # begun, then removes their folder.
+        config.add_cleanup(started.cancel)
+        _EVA["started"] = started
 
 
 @pytest.fixture(scope="session")
 def eva_checks(tmp_path_factory):
     """Every ``verify.run.Check`` of the typed C API (every kind, precision and
     function), from the analyses started at the end of collection if they were."""
-    if "wait" in _EVA:
-        return _EVA["wait"]()
+    if "started" in _EVA:
+        return _EVA["started"].wait()
     from wmr_asmc.verify import run
 
     return run.check_all(tmp_path_factory.mktemp("eva"), jobs=2)

@@ -11,10 +11,9 @@ analysis complete, and every path marker (success and fault) reached.
 from __future__ import annotations
 
 import time
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 from wmr_asmc.codegen.precision import PRECISIONS
 from wmr_asmc.codegen.tree import GENERATED
@@ -23,7 +22,7 @@ from wmr_asmc.model.controller import CONTROLLERS
 from . import eva
 from .driver import ENTRY_POINTS, driver_source
 
-__all__ = ["MARKERS", "Check", "sources", "check", "start_all", "check_all"]
+__all__ = ["MARKERS", "Check", "Started", "sources", "check", "start_all", "check_all"]
 
 #: API function -> the path markers its entry point must reach.
 MARKERS = {"init": {"ok", "fault"}, "reset": {"ok", "fault"}, "step": {"ok", "fault"},
@@ -99,12 +98,27 @@ def _analysed(kind: str, precision: str, function: str, files: list[Path],
     return Check(kind, precision, function, verdict, time.monotonic() - start)
 
 
+@dataclass
+class Started:
+    """The analyses of :func:`start_all`, under way."""
+
+    pool: ThreadPoolExecutor
+    futures: list[Future]
+
+    def wait(self) -> list[Check]:
+        """The checks, in the order they were started, once all are done."""
+        return [future.result() for future in self.futures]
+
+    def cancel(self) -> None:
+        """Drop the analyses not begun yet (the running ones end on their own)."""
+        self.pool.shutdown(wait=False, cancel_futures=True)
+
+
 def start_all(folder: Path, kinds=CONTROLLERS, precisions=tuple(PRECISIONS),
               functions=tuple(ENTRY_POINTS), generated: Path = GENERATED,
-              jobs: int = 2) -> Callable[[], list[Check]]:
+              jobs: int = 2) -> Started:
     """Every (kind, precision, function) started, ``jobs`` EVA runs at a time in
-    threads of their own; returns the function that waits for the checks (in
-    the order of ``kinds``, ``precisions``, ``functions``).
+    threads of their own, in the order of ``kinds``, ``precisions``, ``functions``.
 
     Every driver is written before this returns, in the caller's thread: the
     drivers are built from CasADi Functions, so CasADi is used from one thread
@@ -119,12 +133,15 @@ def start_all(folder: Path, kinds=CONTROLLERS, precisions=tuple(PRECISIONS),
     pool = ThreadPoolExecutor(max_workers=max(1, jobs))
     futures = [pool.submit(_analysed, *case, files, include, folder)
                for case, (files, include) in prepared]
-    pool.shutdown(wait=False)
-    return lambda: [future.result() for future in futures]
+    return Started(pool, futures)
 
 
 def check_all(folder: Path, kinds=CONTROLLERS, precisions=tuple(PRECISIONS),
               functions=tuple(ENTRY_POINTS), generated: Path = GENERATED,
               jobs: int = 2) -> list[Check]:
     """Every (kind, precision, function) checked, ``jobs`` EVA runs at a time."""
-    return start_all(folder, kinds, precisions, functions, generated, jobs)()
+    started = start_all(folder, kinds, precisions, functions, generated, jobs)
+    try:
+        return started.wait()
+    finally:
+        started.cancel()
