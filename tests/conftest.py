@@ -4,6 +4,7 @@ and the EVA proof of the whole typed C API, started as soon as collection ends."
 
 from __future__ import annotations
 
+import atexit
 import functools
 import importlib.util
 import shutil
@@ -59,40 +60,68 @@ def numpy_baseline():
 
 # -- the EVA proof of the whole typed C API, in the background -------------
 
-#: The test that needs every EVA check (tests/verify/test_eva.py).
-_EVA_TEST = "test_verify_eva_every_function_of_every_kind_and_precision_is_proved"
-#: ``verify.run.start_all``'s analyses, once started.
-_EVA = {}
+#: The proof's folder and analyses (or the error that stopped their start).
+_PROOF = pytest.StashKey[dict]()
+#: The fixture of the tests that need the proof.
+_FIXTURE = "eva_checks"
 
 
-def pytest_collection_modifyitems(session, config, items):
-    """Start the EVA proof when the run includes the test that needs it.
+def pytest_collection_finish(session):
+    """Start the EVA proof when a selected test needs it.
 
-    The proof is minutes of Frama-C, one analysis at a time, while the rest
-    of the suite runs one test at a time: started here it has the second core
-    to itself, and it is done before its test is reached instead of adding its
-    minutes to the suite's wall time."""
-    if any(item.name == _EVA_TEST for item in items):
+    The proof is Frama-C for a minute or more, while the suite runs its tests
+    one after the other: started as soon as the selection is known, it runs
+    beside them, and it is done before its test is reached instead of adding
+    its time to the suite's."""
+    config = session.config
+    if config.option.collectonly or session.testsfailed:
+        return
+    if not any(_FIXTURE in getattr(item, "fixturenames", ()) for item in session.items):
+        return
+    verify = Path(__file__).resolve().parent / "verify"
+    alone = all(Path(item.path).resolve().is_relative_to(verify) for item in session.items)
+    proof = {"folder": Path(tempfile.mkdtemp(prefix="wmr-asmc-eva-"))}
+    config.stash[_PROOF] = proof
+    # The drivers and logs go at exit, after the interpreter has joined the
+    # analyses still running; a failed proof keeps them.
+    atexit.register(_remove_unless_failed, proof)
+    try:
         from wmr_asmc.verify import run
 
-        folder = Path(tempfile.mkdtemp(prefix="wmr-asmc-eva-"))
-        config.add_cleanup(lambda: shutil.rmtree(folder, ignore_errors=True))
         # One analysis at a time beside other tests (they keep the other core
-        # busy); two when the run holds only tests/verify.
-        alone = all("verify" in item.path.parts for item in items)
-        started = run.start_all(folder, jobs=2 if alone else 1)
-        # Cleanups run last first: an interrupted run drops the analyses not
-        # begun, then removes their folder.
-        config.add_cleanup(started.cancel)
-        _EVA["started"] = started
+        # busy); two when the selection is tests/verify alone.
+        proof["analyses"] = run.start_all(proof["folder"], jobs=2 if alone else 1)
+    except Exception as error:       # raised by the fixture, in the test that needs it
+        proof["error"] = error
+        return
+    # An interrupted run drops the analyses not begun.
+    config.add_cleanup(proof["analyses"].cancel)
+
+
+def _remove_unless_failed(proof: dict) -> None:
+    if not proof.get("failed"):
+        shutil.rmtree(proof["folder"], ignore_errors=True)
 
 
 @pytest.fixture(scope="session")
-def eva_checks(tmp_path_factory):
+def eva_checks(request, tmp_path_factory):
     """Every ``verify.run.Check`` of the typed C API (every kind, precision and
-    function), from the analyses started at the end of collection if they were."""
-    if "started" in _EVA:
-        return _EVA["started"].wait()
-    from wmr_asmc.verify import run
+    function), from the analyses started when collection finished."""
+    proof = request.config.stash.get(_PROOF, None)
+    if proof is None:                # not started: this test was not selected then
+        from wmr_asmc.verify import run
 
-    return run.check_all(tmp_path_factory.mktemp("eva"), jobs=2)
+        return run.check_all(tmp_path_factory.mktemp("eva"), jobs=2)
+    if "error" in proof:
+        proof["failed"] = True
+        raise proof["error"]
+    try:
+        checks = proof["analyses"].wait()
+    except BaseException:
+        proof["failed"] = True
+        proof["analyses"].cancel()
+        raise
+    if any(check.problems for check in checks):
+        proof["failed"] = True
+        print(f"EVA drivers and logs kept in {proof['folder']}")
+    return checks

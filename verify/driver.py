@@ -10,6 +10,7 @@ limit or controller kind is verified as soon as it is generated.
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 import jinja2
@@ -146,8 +147,10 @@ def _exact_cases(precision: Precision) -> list[dict]:
             for index, limit in enumerate(_voltage_limits(precision))]
 
 
+@functools.lru_cache(maxsize=None)
 def driver_source(kind: str, precision: Precision) -> str:
-    """C text of the EVA driver of ``wmr_<kind>_controller_*`` in ``precision``."""
+    """C text of the EVA driver of ``wmr_<kind>_controller_*`` in ``precision``
+    (rendered once: every API function of the kind shares it)."""
     wheels = _size_and_prefix(names.WHEELS)[1]
     return _ENVIRONMENT.get_template("driver.c.j2").render(
         kind=_kind(kind, precision), precision=precision, inputs=_inputs(precision),

@@ -22,7 +22,7 @@ from wmr_asmc.model.controller import CONTROLLERS
 from . import eva
 from .driver import ENTRY_POINTS, driver_source
 
-__all__ = ["MARKERS", "Check", "Started", "sources", "check", "start_all", "check_all"]
+__all__ = ["MARKERS", "Check", "Analyses", "sources", "check", "start_all", "check_all"]
 
 #: API function -> the path markers its entry point must reach.
 MARKERS = {"init": {"ok", "fault"}, "reset": {"ok", "fault"}, "step": {"ok", "fault"},
@@ -99,7 +99,7 @@ def _analysed(kind: str, precision: str, function: str, files: list[Path],
 
 
 @dataclass
-class Started:
+class Analyses:
     """The analyses of :func:`start_all`, under way."""
 
     pool: ThreadPoolExecutor
@@ -116,14 +116,15 @@ class Started:
 
 def start_all(folder: Path, kinds=CONTROLLERS, precisions=tuple(PRECISIONS),
               functions=tuple(ENTRY_POINTS), generated: Path = GENERATED,
-              jobs: int = 2) -> Started:
+              jobs: int = 2) -> Analyses:
     """Every (kind, precision, function) started, ``jobs`` EVA runs at a time in
     threads of their own, in the order of ``kinds``, ``precisions``, ``functions``.
 
     Every driver is written before this returns, in the caller's thread: the
     drivers are built from CasADi Functions, so CasADi is used from one thread
-    only, and the threads run nothing but Frama-C.  A caller can go on with
-    other work while the analyses run (the test suite does, on a second core).
+    only, and the threads run nothing but Frama-C.  The caller can go on with
+    other work while they run; one that gives up on them calls
+    :meth:`Analyses.cancel`, or its interpreter's exit waits for every one.
     """
     cases = [(kind, precision, function) for kind in kinds for precision in precisions
              for function in functions]
@@ -133,15 +134,15 @@ def start_all(folder: Path, kinds=CONTROLLERS, precisions=tuple(PRECISIONS),
     pool = ThreadPoolExecutor(max_workers=max(1, jobs))
     futures = [pool.submit(_analysed, *case, files, include, folder)
                for case, (files, include) in prepared]
-    return Started(pool, futures)
+    return Analyses(pool, futures)
 
 
 def check_all(folder: Path, kinds=CONTROLLERS, precisions=tuple(PRECISIONS),
               functions=tuple(ENTRY_POINTS), generated: Path = GENERATED,
               jobs: int = 2) -> list[Check]:
     """Every (kind, precision, function) checked, ``jobs`` EVA runs at a time."""
-    started = start_all(folder, kinds, precisions, functions, generated, jobs)
+    analyses = start_all(folder, kinds, precisions, functions, generated, jobs)
     try:
-        return started.wait()
+        return analyses.wait()
     finally:
-        started.cancel()
+        analyses.cancel()
