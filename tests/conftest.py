@@ -14,6 +14,8 @@ from pathlib import Path
 
 import pytest
 
+from helpers.fuzz_build import PLANTED_FLAG, Build
+
 REPOSITORY = Path(__file__).resolve().parent.parent
 
 
@@ -67,6 +69,19 @@ _FIXTURE = "eva_checks"
 
 
 def pytest_collection_finish(session):
+    """Start the EVA proof and the libFuzzer builds when a selected test needs them."""
+    config = session.config
+    if config.option.collectonly or session.testsfailed:
+        return
+    _start_proof(session)
+    _start_fuzz_builds(session)
+
+
+def _selected(session, fixture: str) -> bool:
+    return any(fixture in getattr(item, "fixturenames", ()) for item in session.items)
+
+
+def _start_proof(session):
     """Start the EVA proof when a selected test needs it.
 
     The proof is Frama-C for a minute or more, while the suite runs its tests
@@ -74,9 +89,7 @@ def pytest_collection_finish(session):
     beside them, and it is done before its test is reached instead of adding
     its time to the suite's."""
     config = session.config
-    if config.option.collectonly or session.testsfailed:
-        return
-    if not any(_FIXTURE in getattr(item, "fixturenames", ()) for item in session.items):
+    if not _selected(session, _FIXTURE):
         return
     verify = Path(__file__).resolve().parent / "verify"
     alone = all(Path(item.path).resolve().is_relative_to(verify) for item in session.items)
@@ -125,3 +138,48 @@ def eva_checks(request, tmp_path_factory):
         proof["failed"] = True
         print(f"EVA drivers and logs kept in {proof['folder']}")
     return checks
+
+
+# -- the libFuzzer builds, in the background -----------------------------
+
+#: fixture -> the build started for it (helpers.fuzz_build.Build).
+_FUZZ = pytest.StashKey[dict]()
+#: The fixtures of the fuzz tests (tests/test_fuzz_controller.py) and the
+#: build each needs: (flags of fuzz/build.sh, precisions).
+_FUZZ_BUILDS = {"fuzz_binaries": ((), ("double", "float")),
+                "fuzz_planted": ((PLANTED_FLAG,), ("double",))}
+
+
+def _start_fuzz_builds(session):
+    """Start each fuzz/build.sh a selected test needs."""
+    wanted = [fixture for fixture in _FUZZ_BUILDS if _selected(session, fixture)]
+    if not wanted:
+        return
+    folder = Path(tempfile.mkdtemp(prefix="wmr-asmc-fuzz-"))
+    # At exit, after every build has ended (a cleanup below ends those still running).
+    atexit.register(shutil.rmtree, folder, True)
+    builds = session.config.stash.setdefault(_FUZZ, {})
+    for fixture in wanted:
+        flags, precisions = _FUZZ_BUILDS[fixture]
+        builds[fixture] = Build(folder / fixture, *flags, precisions=precisions)
+        session.config.add_cleanup(builds[fixture].cancel)
+
+
+def _fuzz_build(request, fixture: str, tmp_path_factory) -> dict[str, Path]:
+    build = request.config.stash.get(_FUZZ, {}).get(fixture)
+    if build is None:                # not started: no selected test needed it then
+        flags, precisions = _FUZZ_BUILDS[fixture]
+        build = Build(tmp_path_factory.mktemp(fixture), *flags, precisions=precisions)
+    return build.wait()
+
+
+@pytest.fixture(scope="session")
+def fuzz_binaries(request, tmp_path_factory):
+    """precision -> the libFuzzer harness of the typed controller API."""
+    return _fuzz_build(request, "fuzz_binaries", tmp_path_factory)
+
+
+@pytest.fixture(scope="session")
+def fuzz_planted(request, tmp_path_factory):
+    """{"double": the harness built with a planted false property}."""
+    return _fuzz_build(request, "fuzz_planted", tmp_path_factory)

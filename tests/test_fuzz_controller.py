@@ -8,26 +8,16 @@ fuzzer reaches the control law (not only the input guard) within the budget.
 
 from __future__ import annotations
 
-import os
 import re
 import subprocess
 from pathlib import Path
 
 import pytest
 
-REPOSITORY = Path(__file__).resolve().parent.parent
 #: Executions per precision in the test suite (about 2 s each here).
 BUDGET = 200_000
 #: Executions allowed to find the planted property (seed 1 finds it in < 1,000).
 PLANTED_BUDGET = 1_000_000
-
-
-def build(out: Path, *flags: str, precisions: tuple[str, ...] = ("double", "float")
-          ) -> dict[str, Path]:
-    subprocess.run(["bash", str(REPOSITORY / "fuzz" / "build.sh"), str(out), *flags],
-                   check=True, capture_output=True, text=True,
-                   env={**os.environ, "WMR_FUZZ_PRECISIONS": " ".join(precisions)})
-    return {p: out / f"fuzz_controller_{p}" for p in precisions}
 
 
 def fuzz(binary: Path, work: Path, executions: int) -> subprocess.CompletedProcess:
@@ -38,28 +28,22 @@ def fuzz(binary: Path, work: Path, executions: int) -> subprocess.CompletedProce
                           capture_output=True, text=True, timeout=600)
 
 
-@pytest.fixture(scope="module")
-def binaries(tmp_path_factory):
-    return build(tmp_path_factory.mktemp("fuzz_build"))
-
-
 @pytest.mark.parametrize("precision", ["double", "float"])
-def test_fuzz_controller_api_contract_holds(binaries, precision, tmp_path):
-    done = fuzz(binaries[precision], tmp_path, BUDGET)
+def test_fuzz_controller_api_contract_holds(fuzz_binaries, precision, tmp_path):
+    done = fuzz(fuzz_binaries[precision], tmp_path, BUDGET)
     assert done.returncode == 0, done.stderr[-3000:]
     assert not list(tmp_path.glob("crash-*"))
     runs = int(re.search(r"Done (\d+) runs", done.stderr).group(1))
     assert runs >= BUDGET, done.stderr[-2000:]
 
 
-def test_fuzz_controller_finds_a_planted_false_property(binaries, tmp_path):
-    planted = build(tmp_path / "planted", "-DWMR_FUZZ_PLANTED_FALSE_PROPERTY",
-                    precisions=("double",))
-    done = fuzz(planted["double"], tmp_path, PLANTED_BUDGET)
+def test_fuzz_controller_finds_a_planted_false_property(fuzz_binaries, fuzz_planted, tmp_path):
+    # Both harnesses are built by tests/conftest.py, ahead, beside the other tests.
+    done = fuzz(fuzz_planted["double"], tmp_path, PLANTED_BUDGET)
     assert done.returncode != 0
     crashes = list(tmp_path.glob("crash-*"))
     assert len(crashes) == 1
     # The input that breaks the planted property satisfies the real contract.
-    replay = subprocess.run([str(binaries["double"]), str(crashes[0])],
+    replay = subprocess.run([str(fuzz_binaries["double"]), str(crashes[0])],
                             capture_output=True, text=True, timeout=60)
     assert replay.returncode == 0, replay.stderr[-2000:]
