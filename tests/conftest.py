@@ -1,6 +1,7 @@
 """Shared fixtures: one simulation per configuration per session, the
 hand-written numpy transcription of docs/model.md (bench/numpy_baseline.py),
-and the EVA proof of the whole typed C API, started as soon as collection ends."""
+and the EVA proof of the whole typed C API and the libFuzzer builds, started
+as soon as collection ends so they run beside the serial tests."""
 
 from __future__ import annotations
 
