@@ -61,126 +61,98 @@ def numpy_baseline():
     return module
 
 
-# -- the EVA proof of the whole typed C API, in the background -------------
+# -- work started ahead, beside the serial tests -------------------------
+#
+# The EVA proof of the whole typed C API (Frama-C, a minute or more) and the
+# libFuzzer builds (clang on every generated C file, with ASan and UBSan)
+# would each add their time to the suite's at their tests' turn.  Started as
+# soon as the selection is known, they run beside the tests, which run one
+# after the other, and are done before the tests that need them are reached.
 
-#: The proof's folder and analyses (or the error that stopped their start).
-_PROOF = pytest.StashKey[dict]()
-#: The fixture of the tests that need the proof.
-_FIXTURE = "eva_checks"
+
+def _start_proof(folder: Path, session):
+    from wmr_asmc.verify import run
+
+    verify = Path(__file__).resolve().parent / "verify"
+    alone = all(Path(item.path).resolve().is_relative_to(verify) for item in session.items)
+    # One analysis at a time beside other tests (they keep the other core
+    # busy); two when the selection is tests/verify alone.
+    return run.start_all(folder, jobs=2 if alone else 1)
+
+
+#: fixture -> start(folder, session): a handle with wait() and cancel().
+_AHEAD = {"eva_checks": _start_proof,
+          "fuzz_binaries": lambda folder, session: Build(folder),
+          "fuzz_planted": lambda folder, session: Build(folder, PLANTED_FLAG,
+                                                        precisions=("double",))}
+#: fixture -> {"folder", and "handle" or "error" of its start, "failed"}.
+_STARTED = pytest.StashKey[dict]()
 
 
 def pytest_collection_finish(session):
-    """Start the EVA proof and the libFuzzer builds when a selected test needs them."""
+    """Start the work ahead of each fixture a selected test asks for."""
     config = session.config
     if config.option.collectonly or session.testsfailed:
         return
-    _start_proof(session)
-    _start_fuzz_builds(session)
+    started = config.stash.setdefault(_STARTED, {})
+    for fixture, start in _AHEAD.items():
+        if not any(fixture in getattr(item, "fixturenames", ()) for item in session.items):
+            continue
+        entry = started[fixture] = {"folder": Path(tempfile.mkdtemp(prefix=f"wmr-asmc-{fixture}-"))}
+        # The folder goes at exit, after the interpreter has joined the work
+        # still running; a failed one keeps it.
+        atexit.register(_remove_unless_failed, entry)
+        try:
+            entry["handle"] = start(entry["folder"], session)
+        except Exception as error:   # raised by the fixture, in the test that needs it
+            entry["error"] = error
+            continue
+        # An interrupted run ends what has not finished.
+        config.add_cleanup(entry["handle"].cancel)
 
 
-def _selected(session, fixture: str) -> bool:
-    return any(fixture in getattr(item, "fixturenames", ()) for item in session.items)
+def _remove_unless_failed(entry: dict) -> None:
+    if not entry.get("failed"):
+        shutil.rmtree(entry["folder"], ignore_errors=True)
 
 
-def _start_proof(session):
-    """Start the EVA proof when a selected test needs it.
-
-    The proof is Frama-C for a minute or more, while the suite runs its tests
-    one after the other: started as soon as the selection is known, it runs
-    beside them, and it is done before its test is reached instead of adding
-    its time to the suite's."""
-    config = session.config
-    if not _selected(session, _FIXTURE):
-        return
-    verify = Path(__file__).resolve().parent / "verify"
-    alone = all(Path(item.path).resolve().is_relative_to(verify) for item in session.items)
-    proof = {"folder": Path(tempfile.mkdtemp(prefix="wmr-asmc-eva-"))}
-    config.stash[_PROOF] = proof
-    # The drivers and logs go at exit, after the interpreter has joined the
-    # analyses still running; a failed proof keeps them.
-    atexit.register(_remove_unless_failed, proof)
+def _ahead(request, fixture: str, tmp_path_factory):
+    """What ``fixture``'s work gave, started ahead if it was (else now)."""
+    entry = request.config.stash.get(_STARTED, {}).get(fixture)
+    if entry is None:                # not started: no selected test needed it then
+        entry = {"folder": tmp_path_factory.mktemp(fixture)}
+        entry["handle"] = _AHEAD[fixture](entry["folder"], request.session)
+    if "error" in entry:
+        entry["failed"] = True
+        raise entry["error"]
     try:
-        from wmr_asmc.verify import run
-
-        # One analysis at a time beside other tests (they keep the other core
-        # busy); two when the selection is tests/verify alone.
-        proof["analyses"] = run.start_all(proof["folder"], jobs=2 if alone else 1)
-    except Exception as error:       # raised by the fixture, in the test that needs it
-        proof["error"] = error
-        return
-    # An interrupted run drops the analyses not begun.
-    config.add_cleanup(proof["analyses"].cancel)
-
-
-def _remove_unless_failed(proof: dict) -> None:
-    if not proof.get("failed"):
-        shutil.rmtree(proof["folder"], ignore_errors=True)
+        return entry["handle"].wait()
+    except BaseException:
+        entry["failed"] = True
+        entry["handle"].cancel()
+        raise
 
 
 @pytest.fixture(scope="session")
 def eva_checks(request, tmp_path_factory):
     """Every ``verify.run.Check`` of the typed C API (every kind, precision and
-    function), from the analyses started when collection finished."""
-    proof = request.config.stash.get(_PROOF, None)
-    if proof is None:                # not started: this test was not selected then
-        from wmr_asmc.verify import run
-
-        return run.check_all(tmp_path_factory.mktemp("eva"), jobs=2)
-    if "error" in proof:
-        proof["failed"] = True
-        raise proof["error"]
-    try:
-        checks = proof["analyses"].wait()
-    except BaseException:
-        proof["failed"] = True
-        proof["analyses"].cancel()
-        raise
+    function); a failed proof keeps its drivers and logs."""
+    checks = _ahead(request, "eva_checks", tmp_path_factory)
     if any(check.problems for check in checks):
-        proof["failed"] = True
-        print(f"EVA drivers and logs kept in {proof['folder']}")
+        entry = request.config.stash.get(_STARTED, {}).get("eva_checks")
+        if entry is not None:
+            entry["failed"] = True
+            print(f"EVA drivers and logs kept in {entry['folder']}")
     return checks
-
-
-# -- the libFuzzer builds, in the background -----------------------------
-
-#: fixture -> the build started for it (helpers.fuzz_build.Build).
-_FUZZ = pytest.StashKey[dict]()
-#: The fixtures of the fuzz tests (tests/test_fuzz_controller.py) and the
-#: build each needs: (flags of fuzz/build.sh, precisions).
-_FUZZ_BUILDS = {"fuzz_binaries": ((), ("double", "float")),
-                "fuzz_planted": ((PLANTED_FLAG,), ("double",))}
-
-
-def _start_fuzz_builds(session):
-    """Start each fuzz/build.sh a selected test needs."""
-    wanted = [fixture for fixture in _FUZZ_BUILDS if _selected(session, fixture)]
-    if not wanted:
-        return
-    folder = Path(tempfile.mkdtemp(prefix="wmr-asmc-fuzz-"))
-    # At exit, after every build has ended (a cleanup below ends those still running).
-    atexit.register(shutil.rmtree, folder, True)
-    builds = session.config.stash.setdefault(_FUZZ, {})
-    for fixture in wanted:
-        flags, precisions = _FUZZ_BUILDS[fixture]
-        builds[fixture] = Build(folder / fixture, *flags, precisions=precisions)
-        session.config.add_cleanup(builds[fixture].cancel)
-
-
-def _fuzz_build(request, fixture: str, tmp_path_factory) -> dict[str, Path]:
-    build = request.config.stash.get(_FUZZ, {}).get(fixture)
-    if build is None:                # not started: no selected test needed it then
-        flags, precisions = _FUZZ_BUILDS[fixture]
-        build = Build(tmp_path_factory.mktemp(fixture), *flags, precisions=precisions)
-    return build.wait()
 
 
 @pytest.fixture(scope="session")
 def fuzz_binaries(request, tmp_path_factory):
     """precision -> the libFuzzer harness of the typed controller API."""
-    return _fuzz_build(request, "fuzz_binaries", tmp_path_factory)
+    return _ahead(request, "fuzz_binaries", tmp_path_factory)
 
 
 @pytest.fixture(scope="session")
 def fuzz_planted(request, tmp_path_factory):
     """{"double": the harness built with a planted false property}."""
-    return _fuzz_build(request, "fuzz_planted", tmp_path_factory)
+    return _ahead(request, "fuzz_planted", tmp_path_factory)
