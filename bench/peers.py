@@ -1,6 +1,7 @@
 """Every speed claim against the peer a user would otherwise write, side by side in one run.
 
-    .venv/bin/python bench/peers.py [--duration S] [--runs R] [--control-seconds S] [--write]
+    .venv/bin/python bench/peers.py [--duration S] [--runs R] [--control-seconds S]
+                                    [--instructions] [--write]
 
 One run (the 60 s eight at 1 ms, ASMC, paper preset), the same process,
 timed back to back:
@@ -38,7 +39,10 @@ with a light inertia, Gamma_hat above 90 within 0.2 s) a difference in the
 last bits, from the order of evaluation, grows to 1e-3 within 2 s, and the
 plain-Python loop departs from ``sim.simulate`` there in the same way.
 They are counted and listed, not hidden: the target is 1e-12 on at least
-99 % of the runs, and the agreement printed is over those.  ``--write``
+99 % of the runs, and the agreement printed is over those.  ``--instructions``
+also counts the same work in instructions, after the timings
+(bench/peer_instructions.py: callgrind, about ten minutes), a measure
+without the host's drift that decides no goal.  ``--write``
 stores everything in docs/results/raw/peers.json and the rendered table as
 the result ``peers``.
 """
@@ -65,12 +69,14 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import numpy_baseline  # noqa: E402
 import numpy_runs  # noqa: E402
+import peer_instructions  # noqa: E402
 import python_loop  # noqa: E402
 
 from wmr_asmc.model import config as configuration  # noqa: E402
 from wmr_asmc.model import kinds, names  # noqa: E402
 from wmr_asmc.sim import metrics as run_metrics  # noqa: E402
 from wmr_asmc.sim.simulate import simulate  # noqa: E402
+from wmr_asmc.util import result_files  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "docs" / "results" / "raw" / "peers.json"
@@ -248,8 +254,13 @@ def main(argv=None) -> int:
     parser.add_argument("--runs", type=int, default=1000, help="campaign runs (default 1000)")
     parser.add_argument("--control-seconds", type=float, default=2.0,
                         help="seconds python-control integrates (scaled to the run)")
+    parser.add_argument("--instructions", action="store_true",
+                        help="also count the same work in instructions (callgrind, "
+                             "bench/peer_instructions.py; about ten minutes)")
     parser.add_argument("--write", action="store_true", help=f"write {RESULTS.relative_to(ROOT)}")
     args = parser.parse_args(argv)
+    if args.instructions and not peer_instructions.available():
+        parser.error("--instructions: valgrind is not installed (Debian: apt-get install valgrind)")
     base = configuration.scenario("eight", "asmc")
     load = os.getloadavg()[0]
     single = single_run(base, args.control_seconds)
@@ -260,6 +271,11 @@ def main(argv=None) -> int:
               "versions": {name: version(name) for name in ("casadi", "numpy", "control",
                                                             "scipy")}}
     report(result)
+    if args.instructions:        # after the timings: the load average is theirs
+        result["instructions"] = peer_instructions.measure(base.scenario.duration, args.runs,
+                                                           args.duration)
+        result["versions"].update(result_files.versions("valgrind"))
+        print(peer_instructions.sentence(result["instructions"]))
     if args.write:
         RESULTS.parent.mkdir(parents=True, exist_ok=True)
         RESULTS.write_text(json.dumps(result, allow_nan=False, indent=2, sort_keys=True) + "\n")

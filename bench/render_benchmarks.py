@@ -20,6 +20,9 @@ ROOT = Path(__file__).resolve().parent.parent
 RAW = ROOT / "docs" / "results" / "raw"
 
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "bench"))
+
+import peer_instructions  # noqa: E402
 
 
 def _seconds(value: float) -> str:
@@ -93,6 +96,8 @@ def peers(result: dict) -> str:
              + (", ".join(f"run {i} ({d['trajectory']:.1e})"
                           for i, d in many["disagreeing_runs"].items()) or "none") + ".",
              "",
+             *([peer_instructions.sentence(result["instructions"]), ""]
+               if "instructions" in result else []),
              f"Load average {result['load_average'][0]:.1f} at the start, "
              f"{result['load_average'][1]:.1f} at the end (2 cores). "
              + ", ".join(f"{k} {v}" for k, v in sorted(result["versions"].items())) + "."]
@@ -109,8 +114,10 @@ def publish(name: str) -> Path:
     from wmr_asmc.util import result_files
 
     raw = json.loads((RAW / f"{name}.json").read_text(encoding="utf-8"))
+    # The command that measures it all again (the counts too, when it has them).
+    command = f"bench/{name}.py {'--instructions ' if 'instructions' in raw else ''}--write"
     path = result_files.write(result_files.from_text(
-        name, f"bench/{name}.py --write", RENDERERS[name](raw), raw["versions"]))
+        name, command, RENDERERS[name](raw), raw["versions"]))
     result_files.refresh_pages(result_files.pages())
     return path
 
