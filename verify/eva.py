@@ -110,11 +110,17 @@ def parse(output: str) -> Verdict:
     return verdict
 
 
-def analyse(sources: list[Path], include: list[Path], entry: str) -> tuple[Verdict, str]:
-    """EVA from ``entry`` over ``sources``; the verdict and the whole log."""
+def analyse(sources: list[Path], include: list[Path], entry: str,
+            niceness: int = 0) -> tuple[Verdict, str]:
+    """EVA from ``entry`` over ``sources``; the verdict and the whole log.
+
+    ``niceness`` > 0 runs Frama-C under ``nice -n niceness``, so an analysis
+    started beside other work takes only the CPU that work leaves."""
     arguments = [frama_c(), *OPTIONS, "-main", entry,
                  "-cpp-extra-args=" + " ".join(f"-I{folder}" for folder in include),
                  *(str(source) for source in sources)]
+    if niceness > 0:
+        arguments = ["nice", "-n", str(niceness), *arguments]
     run = subprocess.run(arguments, capture_output=True, text=True)
     log = run.stdout + run.stderr
     verdict = parse(log)

@@ -89,11 +89,11 @@ def _driver(kind: str, precision: str, function: str, folder: Path) -> Path:
 
 
 def _analysed(kind: str, precision: str, function: str, files: list[Path],
-              include: list[Path], folder: Path) -> Check:
+              include: list[Path], folder: Path, niceness: int = 0) -> Check:
     """EVA from ``function``'s entry point over ``files`` (its driver written);
     the log beside the driver."""
     start = time.monotonic()
-    verdict, log = eva.analyse(files, include, ENTRY_POINTS[function])
+    verdict, log = eva.analyse(files, include, ENTRY_POINTS[function], niceness)
     _driver(kind, precision, function, folder).with_suffix(".log").write_text(log)
     return Check(kind, precision, function, verdict, time.monotonic() - start)
 
@@ -116,9 +116,10 @@ class Analyses:
 
 def start_all(folder: Path, kinds=CONTROLLERS, precisions=tuple(PRECISIONS),
               functions=tuple(ENTRY_POINTS), generated: Path = GENERATED,
-              jobs: int = 2) -> Analyses:
+              jobs: int = 2, niceness: int = 0) -> Analyses:
     """Every (kind, precision, function) started, ``jobs`` EVA runs at a time in
-    threads of their own, in the order of ``kinds``, ``precisions``, ``functions``.
+    threads of their own, in the order of ``kinds``, ``precisions``, ``functions``
+    (each under ``nice -n niceness`` when that is > 0).
 
     Every driver is written before this returns, in the caller's thread: the
     drivers are built from CasADi Functions, so CasADi is used from one thread
@@ -132,7 +133,7 @@ def start_all(folder: Path, kinds=CONTROLLERS, precisions=tuple(PRECISIONS),
     prepared = [(case, sources(case[0], case[1], _driver(*case, folder), generated))
                 for case in cases]
     pool = ThreadPoolExecutor(max_workers=max(1, jobs))
-    futures = [pool.submit(_analysed, *case, files, include, folder)
+    futures = [pool.submit(_analysed, *case, files, include, folder, niceness)
                for case, (files, include) in prepared]
     return Analyses(pool, futures)
 
