@@ -76,8 +76,8 @@ def _start_proof(folder: Path, session):
     verify = Path(__file__).resolve().parent / "verify"
     alone = all(Path(item.path).resolve().is_relative_to(verify) for item in session.items)
     # One analysis at a time beside other tests, niced as the fuzz builds are,
-    # so a test that uses both cores (a Dask cluster, parallel compilers)
-    # gets them; two, at normal priority, when the selection is tests/verify alone.
+    # so a test that uses both cores (a Dask cluster, parallel compilers) gets
+    # most of them; two, at normal priority, when the selection is tests/verify alone.
     return run.start_all(folder, jobs=2 if alone else 1, niceness=0 if alone else 10)
 
 

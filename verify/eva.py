@@ -115,7 +115,7 @@ def analyse(sources: list[Path], include: list[Path], entry: str,
     """EVA from ``entry`` over ``sources``; the verdict and the whole log.
 
     ``niceness`` > 0 runs Frama-C under ``nice -n niceness``, so an analysis
-    started beside other work takes only the CPU that work leaves."""
+    started beside other work yields most of a shared core to it."""
     arguments = [frama_c(), *OPTIONS, "-main", entry,
                  "-cpp-extra-args=" + " ".join(f"-I{folder}" for folder in include),
                  *(str(source) for source in sources)]
