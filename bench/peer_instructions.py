@@ -37,6 +37,7 @@ renders its :func:`sentence`, and it runs as this script for the counts alone.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import re
@@ -50,8 +51,8 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
 
-__all__ = ["WORKS", "COUNTED_ENVIRONMENT", "available", "counted_call", "counted_sweep",
-           "measure", "sentence"]
+__all__ = ["WORKS", "COUNTED_ENVIRONMENT", "available", "counted_call", "sweep_command",
+           "counted_sweep", "measure", "sentence"]
 
 #: The counted processes' environment: callgrind counts every thread, and
 #: OpenBLAS's idle workers spin for as long as the host lets them, so OpenBLAS
@@ -129,20 +130,31 @@ def counted_call(name: str, duration: float, runs: int = 1) -> int:
     return _callgrind(command) - _callgrind([*command, "--warm-only"])
 
 
-def counted_sweep(duration: float, runs: int) -> int:
-    """Instructions of one ``wmr-asmc sweep --workers 1`` process and its C
-    simulator children, on bench/peers.py's campaign (the simulator built first)."""
+@contextlib.contextmanager
+def sweep_command(duration: float, runs: int):
+    """``(command, out)``: the ``wmr-asmc sweep --workers 1`` of the peers'
+    campaign (bench/sweep_eight_paper.toml, ``runs`` runs of ``duration`` s)
+    and the folder it writes, in a temporary folder; one untimed 1-run sweep
+    first, so the C simulator's build is in neither a timing nor a count."""
     text = (HERE / "sweep_eight_paper.toml").read_text()
     text = text.replace("duration = 60.0", f"duration = {duration!r}")
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "campaign.toml"
         path.write_text(text)
 
-        def command(count: int, out: str) -> list[str]:
+        def command(count: int, out: Path) -> list[str]:
             return [sys.executable, "-m", "wmr_asmc", "sweep", "--config", str(path), "--runs",
-                    str(count), "--workers", "1", "--out", str(Path(folder) / out), "--quiet"]
-        _run(command(1, "warm"))
-        return _callgrind(command(runs, "out"), children=True)
+                    str(count), "--workers", "1", "--out", str(out), "--quiet"]
+        _run(command(1, Path(folder) / "warm"))
+        out = Path(folder) / "out"
+        yield command(runs, out), out
+
+
+def counted_sweep(duration: float, runs: int) -> int:
+    """Instructions of one ``wmr-asmc sweep --workers 1`` process and its C
+    simulator children, on bench/peers.py's campaign (:func:`sweep_command`)."""
+    with sweep_command(duration, runs) as (command, _):
+        return _callgrind(command, children=True)
 
 
 def measure(duration: float, runs: int, campaign_duration: float) -> dict:

@@ -58,9 +58,7 @@ import shutil
 import statistics
 import subprocess
 import sys
-import tempfile
 import time
-from importlib.metadata import version
 from pathlib import Path
 
 import numpy as np
@@ -216,19 +214,10 @@ def campaign(base, runs: int, duration: float) -> dict:
 @contextlib.contextmanager
 def _sweep_command(runs: int, duration: float):
     """A function giving the wall seconds of one ``wmr-asmc sweep --workers 1``
-    (a fresh process) on the paper campaign; one untimed 1-run sweep first."""
-    text = (ROOT / "bench" / "sweep_eight_paper.toml").read_text()
-    text = text.replace("duration = 60.0", f"duration = {duration!r}")
-    with tempfile.TemporaryDirectory() as folder:
-        path = Path(folder) / "campaign.toml"
-        path.write_text(text)
-        command = [sys.executable, "-m", "wmr_asmc", "sweep", "--config", str(path), "--runs",
-                   str(runs), "--workers", "1", "--out", str(Path(folder) / "out"), "--quiet"]
-        warm = [*command[:7], "1", *command[8:11], str(Path(folder) / "warm"), "--quiet"]
-        subprocess.run(warm, cwd=ROOT, check=True, capture_output=True)
-
+    (a fresh process) on the paper campaign (peer_instructions.sweep_command)."""
+    with peer_instructions.sweep_command(duration, runs) as (command, out):
         def once() -> float:
-            shutil.rmtree(Path(folder) / "out", ignore_errors=True)
+            shutil.rmtree(out, ignore_errors=True)
             begin = time.perf_counter()
             subprocess.run(command, cwd=ROOT, check=True, capture_output=True)
             return time.perf_counter() - begin
@@ -268,8 +257,7 @@ def main(argv=None) -> int:
     result = {"single_run": single, "campaign": many, "ratios": ratios(single, many),
               "goals": GOALS, "agreement_target": AGREEMENT,
               "load_average": [load, os.getloadavg()[0]],
-              "versions": {name: version(name) for name in ("casadi", "numpy", "control",
-                                                            "scipy")}}
+              "versions": result_files.versions("casadi", "numpy", "control", "scipy")}
     report(result)
     if args.instructions:        # after the timings: the load average is theirs
         result["instructions"] = peer_instructions.measure(base.scenario.duration, args.runs,
